@@ -12,7 +12,7 @@ import time
 import numpy as np
 
 import spindle_dyn as sd
-from spindle_dyn import kernels
+from spindle_dyn.bearings import _kernels as kernels
 
 
 CPU = {}

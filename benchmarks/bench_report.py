@@ -13,8 +13,8 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
-from chatterkit.analysis import run  # noqa: E402
-from chatterkit.spec import load_spec  # noqa: E402
+from chatterkit.app.pipeline import run  # noqa: E402
+from chatterkit.app.spec import load_spec  # noqa: E402
 
 
 def timed(jobs, out):

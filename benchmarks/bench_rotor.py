@@ -93,8 +93,8 @@ def main():
           f"max rel. freq. difference {np.max(np.abs(red_few / np.sort(full.freq_hz, axis=1) - 1)):.2e}")
 
     # --- FRFs -------------------------------------------------------------------------------
-    from spindle_dyn import response
-    from spindle_dyn.modal import reduce
+    from spindle_dyn.rotor import response
+    from spindle_dyn.rotor.modal import reduce
 
     out, inp = rotor.dof(1.5, "y"), rotor.dof(0.5, "y")
 
@@ -106,10 +106,10 @@ def main():
         return hs
 
     s0 = rotor.matrices(0.0)
-    from spindle_dyn.modal import undamped_basis
+    from spindle_dyn.rotor.modal import undamped_basis
 
     f_chk = FREQ_HZ[1::20]
-    from spindle_dyn.modal import frf_basis
+    from spindle_dyn.rotor.modal import frf_basis
 
     for label, nb in (("default", response.default_frf_basis_size(rotor.n_dof)), ("modes only", 48),
                       ("fast", 32)):

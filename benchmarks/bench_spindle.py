@@ -1,6 +1,6 @@
 """Benchmark of the coupled spindle-bearing model (issue 4).
 
-Spindle: ``spindle_dyn.examples.seed_spindle()`` (after Cao & Altintas 2004) with its CAT40
+Spindle: ``spindle_dyn.spindle.examples.seed_spindle()`` (after Cao & Altintas 2004) with its CAT40
 shrink-fit holder and 20 mm end mill, 900 N hydraulic preload.
 
 Figures printed:

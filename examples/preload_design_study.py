@@ -1,7 +1,7 @@
 """Preload design study: how the bearing preload of the example spindle moves its lobes and
 its best chatter-free operating point.
 
-The spindle is ``spindle_dyn.examples.seed_spindle()`` (after Cao & Altintas 2004: two
+The spindle is ``spindle_dyn.spindle.examples.seed_spindle()`` (after Cao & Altintas 2004: two
 XCS71914E at the front, three XCS71911E at the rear on a sliding sleeve, CAT40 shrink-fit holder
 with a 20 mm 4-flute end mill at 60 mm stick-out), mounted in the machine head. For each preload
 the tool-tip FRFs are computed at a few speeds up to 15,000 rpm (bearings updated at each speed:

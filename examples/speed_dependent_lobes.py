@@ -1,7 +1,7 @@
 """Stability lobes of the example spindle with its standstill FRF and with its speed-dependent
 FRFs (issue 5; spindle model of issue 4, after Cao & Altintas 2004 / 2007).
 
-The tool-tip receptance of ``spindle_dyn.examples.seed_spindle()`` (CAT40 shrink-fit holder,
+The tool-tip receptance of ``spindle_dyn.spindle.examples.seed_spindle()`` (CAT40 shrink-fit holder,
 20 mm 4-flute end mill, 900 N preload, housing flange-mounted) is computed at speeds 0-15,000 rpm with the bearings
 updated at each speed (softening from centrifugal and gyroscopic ball loads). Half-immersion
 down milling of Al 7075-T6 (``tooling.workpiece_material("al7075-t6")``):

@@ -1,6 +1,6 @@
 """Preload studies of the seed-like spindle (after Cao & Altintas 2004, Figs. 9, 10 and 14).
 
-The spindle (``spindle_dyn.examples.seed_spindle(tool=False)``: the bare spindle the seed tested)
+The spindle (``spindle_dyn.spindle.examples.seed_spindle(tool=False)``: the bare spindle the seed tested)
 is preloaded hydraulically from 0 to 1500 N on top of the 300 N initial preload the seed
 estimated for its spindle ("the initial preload is predicted as 300 N"), at standstill:
 

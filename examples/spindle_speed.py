@@ -1,6 +1,6 @@
 """Speed studies of the seed-like spindle (after Cao & Altintas 2004, Figs. 15, 16 and 17).
 
-``spindle_dyn.examples.seed_spindle(tool=False)``, hydraulic (constant-force) preload, speeds
+``spindle_dyn.spindle.examples.seed_spindle(tool=False)``, hydraulic (constant-force) preload, speeds
 0-15,000 rpm, every speed's static solution warm-started from the previous one:
 
 - Fig. 15: stiffness and contact angles of the front bearing #1 in the assembly at several

@@ -1,35 +1,54 @@
 """spindle_dyn: finite-element dynamics of spindle-bearing systems (after Cao & Altintas 2004),
 and the dynamics data types (FRFs, modal models) used by the stability methods.
+
+Four domains, one subpackage each, imported in this order (each may import those before it):
+
+- :mod:`spindle_dyn.rotor`: Timoshenko beam elements, shafts, disks, linear supports, the
+  sparse assembly, modal reduction, Campbell diagrams and forced response;
+- :mod:`spindle_dyn.bearings`: Hertz contact, the Jones angular-contact bearing, bearing sets
+  and the catalogue;
+- :mod:`spindle_dyn.frf`: FRF and modal-model types, the speed-dependent FRF, FRF files, modal
+  fitting and receptance coupling (RCSA);
+- :mod:`spindle_dyn.spindle`: the spindle description, its FE model, statics, operating points,
+  sweeps over speed and preload, time histories and the seed-like example.
+
+Every public name is re-exported here; ``ARCHITECTURE.md`` is the map.
 """
 
+import sys as _sys
+
+from chatterkit.deprecation import alias_modules as _alias_modules
+
 from chatterkit.errors import ChatterkitWarning, ConvergenceError, InputError
-from spindle_dyn.frf import FRF, FRFMatrix
-from spindle_dyn.frf_io import FRFFileError, read_frf, write_frf
-from spindle_dyn.modal_model import ModalModel
-from spindle_dyn.modal_fit import FitResult, FittedModalModel, fit_modal, peak_pick
-from spindle_dyn.rcsa import (BeamModel, Joint, ReceptanceSet, couple, inverse_rcsa,
+from spindle_dyn.frf.types import FRF, FRFMatrix
+from spindle_dyn.frf.io import FRFFileError, read_frf, write_frf
+from spindle_dyn.frf.modal_model import ModalModel
+from spindle_dyn.frf.modal_fit import FitResult, FittedModalModel, fit_modal, peak_pick
+from spindle_dyn.frf.rcsa import (BeamModel, Joint, ReceptanceSet, couple, inverse_rcsa,
                               spindle_base_receptances, spindle_nose_receptances,
                               spindle_tool_tip_speed_frf, tool_tip_frf, tool_tip_speed_frf_planes, tool_tip_receptances,
                               tool_tip_speed_frf)
-from spindle_dyn.speed_frf import SpeedDependentFRF
-from spindle_dyn.material import Material
-from spindle_dyn.beam import ElementMatrices, element_matrices
-from spindle_dyn.shaft import Section, Shaft
-from spindle_dyn.disk import Disk
-from spindle_dyn.linear_bearing import LinearBearing
-from spindle_dyn.assembly import Assembly, SystemMatrices
-from spindle_dyn.modal import Modes
-from spindle_dyn.rotor import Rotor
-from spindle_dyn.campbell import CampbellResult
-from spindle_dyn.response import UnbalanceResponse
-from spindle_dyn.bearing import AngularContactBearing, BearingState
-from spindle_dyn.bearing_set import BearingSet, SetState, SetSweep
-from spindle_dyn.catalog import bearing_catalog
-from spindle_dyn.spindle import (FlangeMount, MountedSet, RigidPreload, Sleeve, SoftSupports,
+from spindle_dyn.frf.speed_dependent import SpeedDependentFRF
+from spindle_dyn.rotor.material import Material
+from spindle_dyn.rotor.beam import ElementMatrices, element_matrices
+from spindle_dyn.rotor.shaft import Section, Shaft
+from spindle_dyn.rotor.disk import Disk
+from spindle_dyn.rotor.linear_bearing import LinearBearing
+from spindle_dyn.rotor.assembly import Assembly, SystemMatrices
+from spindle_dyn.rotor.modal import Modes
+from spindle_dyn.rotor.rotor import Rotor
+from spindle_dyn.rotor.campbell import CampbellResult
+from spindle_dyn.rotor.response import UnbalanceResponse
+from spindle_dyn.bearings.angular_contact import AngularContactBearing, BearingState
+from spindle_dyn.bearings.sets import BearingSet, SetState, SetSweep
+from spindle_dyn.bearings.catalog import bearing_catalog
+from spindle_dyn.spindle.description import (FlangeMount, MountedSet, RigidPreload, Sleeve, SoftSupports,
                                  Spindle, SpringPreload, Switches)
-from spindle_dyn.operating_point import LinearSpindle, OperatingPoint
-from spindle_dyn.time_history import ImpactForce, TimeHistory, time_history
-from spindle_dyn import examples
+from spindle_dyn.spindle.operating_point import LinearSpindle, OperatingPoint
+from spindle_dyn.spindle.time_history import ImpactForce, TimeHistory, time_history
+from spindle_dyn.spindle import examples
+
+_sys.modules.setdefault("spindle_dyn.examples", examples)
 
 __all__ = ["FRF", "FRFMatrix", "read_frf", "write_frf", "FRFFileError", "ModalModel", "SpeedDependentFRF",
            "Material", "ElementMatrices", "element_matrices", "Section", "Shaft", "Disk",
@@ -44,3 +63,21 @@ __all__ = ["FRF", "FRFMatrix", "read_frf", "write_frf", "FRFFileError", "ModalMo
            "tool_tip_speed_frf", "inverse_rcsa", "spindle_nose_receptances", "spindle_base_receptances",
            "spindle_tool_tip_speed_frf", "tool_tip_speed_frf_planes",
            "InputError", "ConvergenceError", "ChatterkitWarning"]
+
+# module paths of release 0.1 (flat layout), served with a DeprecationWarning until 0.3
+__getattr__ = _alias_modules("spindle_dyn", {
+    "material": "spindle_dyn.rotor.material", "beam": "spindle_dyn.rotor.beam",
+    "shaft": "spindle_dyn.rotor.shaft", "disk": "spindle_dyn.rotor.disk",
+    "linear_bearing": "spindle_dyn.rotor.linear_bearing", "assembly": "spindle_dyn.rotor.assembly",
+    "modal": "spindle_dyn.rotor.modal", "campbell": "spindle_dyn.rotor.campbell",
+    "response": "spindle_dyn.rotor.response", "plot": "spindle_dyn.rotor.plot",
+    "hertz": "spindle_dyn.bearings.hertz", "bearing": "spindle_dyn.bearings.angular_contact",
+    "bearing_set": "spindle_dyn.bearings.sets", "catalog": "spindle_dyn.bearings.catalog",
+    "kernels": "spindle_dyn.bearings._kernels",
+    "frf_io": "spindle_dyn.frf.io", "modal_model": "spindle_dyn.frf.modal_model",
+    "speed_frf": "spindle_dyn.frf.speed_dependent", "modal_fit": "spindle_dyn.frf.modal_fit",
+    "rcsa": "spindle_dyn.frf.rcsa",
+    "spindle_model": "spindle_dyn.spindle.model", "statics": "spindle_dyn.spindle.statics",
+    "operating_point": "spindle_dyn.spindle.operating_point",
+    "spindle_analysis": "spindle_dyn.spindle.sweeps", "time_history": "spindle_dyn.spindle.time_history",
+})

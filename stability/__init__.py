@@ -6,9 +6,9 @@ Re-exports the dynamics types it takes as input (:class:`ModalModel`, :class:`FR
 """
 
 from chatterkit.errors import ChatterkitWarning, ConvergenceError, InputError
-from spindle_dyn.frf import FRF, FRFMatrix
-from spindle_dyn.modal_model import ModalModel
-from spindle_dyn.speed_frf import SpeedDependentFRF
+from spindle_dyn.frf.types import FRF, FRFMatrix
+from spindle_dyn.frf.modal_model import ModalModel
+from spindle_dyn.frf.speed_dependent import SpeedDependentFRF
 from stability.cut import Cut
 from stability.lobes import Lobes, StabilityMap, critical_depth, lobes, stability_map
 from stability.orthogonal import orthogonal_lobes, orthogonal_minimum_depth
@@ -25,3 +25,9 @@ __all__ = ["Cut", "Lobes", "StabilityMap", "critical_depth", "lobes", "stability
 from stability.simulate import GridResult, MillingResult, simulate, simulate_grid  # noqa: E402
 
 __all__ += ["simulate", "simulate_grid", "MillingResult", "GridResult"]
+
+# module paths of release 0.1, served with a DeprecationWarning until 0.3
+from chatterkit.deprecation import alias_modules as _alias_modules  # noqa: E402
+
+__getattr__ = _alias_modules("stability", {"kernels": "stability._lobe_kernels",
+                                           "kernels_timedomain": "stability._simulate_kernels"})

@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from chatterkit.errors import InputError
-from stability import kernels
+from stability import _lobe_kernels as kernels
 from stability.milling_dde import MillingDDE
 
 DEFAULT_STEPS = 60

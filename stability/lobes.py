@@ -27,156 +27,24 @@ is the dominant harmonic (theta + 2 pi k) / T of the critical eigenvector's hist
 
 from __future__ import annotations
 
-import warnings
-from dataclasses import dataclass, field
-
 import numpy as np
-from scipy.optimize import brentq, minimize_scalar
+from scipy.optimize import minimize_scalar
 
 from chatterkit import validation as val
-from chatterkit.errors import ChatterkitWarning, InputError
-from spindle_dyn.frf import FRFMatrix
-from spindle_dyn.modal_model import ModalModel
-from spindle_dyn.speed_frf import SpeedDependentFRF
+from chatterkit.errors import InputError
+from spindle_dyn.frf.modal_model import ModalModel
+from spindle_dyn.frf.speed_dependent import SpeedDependentFRF
+from spindle_dyn.frf.types import FRFMatrix
+from stability import _lobe_kernels as _kernels
 from stability import fd as _fd
-from stability import kernels as _kernels
 from stability import sd as _sd
 from stability.cut import Cut
 from stability.milling_dde import MillingDDE
+from stability.results import Lobes, StabilityMap
+from stability.results import rpm_array as _rpm_array
+from stability.zoa import absolute_minimum_depth, zoa_lobes
 
 METHODS = ("sd", "fd", "zoa")
-
-
-# =============================================================================== results
-@dataclass(frozen=True)
-class Lobes:
-    """Stability lobes.
-
-    Attributes
-    ----------
-    rpm : ndarray, shape (n,)
-        Spindle speeds (rev/min).
-    depth : ndarray, shape (n,)
-        Limiting (smallest unstable) axial depth at each speed (m); ``inf`` where the cut is
-        stable up to ``depth_max``.
-    chatter_freq_hz : ndarray, shape (n,)
-        Chatter frequency at the limiting depth (Hz); NaN where there is no boundary.
-    kind : ndarray of str, shape (n,)
-        'hopf' or 'flip' at the limiting depth ('' where there is no boundary).
-    crossings : tuple of ndarray
-        Every boundary crossing up to ``depth_max`` at each speed (m), increasing; the cut is
-        stable below the first, unstable between the first and second, and so on.
-    crossing_kinds : tuple of tuple of str
-        Kind of each crossing.
-    crossing_freq_hz : tuple of ndarray
-        Chatter frequency at each crossing (Hz).
-    depth_max : float
-        Largest depth examined (m).
-    method : str
-        'sd', 'fd', 'zoa' or 'orthogonal'.
-    """
-
-    rpm: np.ndarray
-    depth: np.ndarray
-    chatter_freq_hz: np.ndarray
-    kind: np.ndarray
-    crossings: tuple
-    crossing_kinds: tuple
-    crossing_freq_hz: tuple
-    depth_max: float
-    method: str
-
-    def is_stable(self, rpm, depth):
-        """Whether (rpm, depth) is stable, from the crossings at the nearest computed speed.
-
-        Parameters
-        ----------
-        rpm : float or array_like
-            Spindle speed(s) (rev/min), inside the computed range.
-        depth : float or array_like
-            Axial depth(s) of cut (m), in [0, depth_max].
-
-        Returns
-        -------
-        bool or ndarray of bool
-        """
-        r = np.asarray(rpm, dtype=float)
-        a = np.asarray(depth, dtype=float)
-        r, a = np.broadcast_arrays(r, a)
-        if not np.all(np.isfinite(r)) or np.any(r <= 0):
-            raise InputError("rpm", rpm, "> 0")
-        lo, hi = self.rpm.min(), self.rpm.max()
-        if np.any(r < lo - 1e-9 * hi) or np.any(r > hi * (1 + 1e-9)):
-            raise InputError("rpm", rpm, f"[{lo}, {hi}] (the computed speeds)")
-        if not np.all(np.isfinite(a)) or np.any(a < 0) or np.any(a > self.depth_max):
-            raise InputError("depth", depth, f"[0, {self.depth_max}] m (the examined depths)")
-        idx = np.abs(self.rpm[None, :] - r.ravel()[:, None]).argmin(axis=1)
-        out = np.array([np.searchsorted(self.crossings[i], x, side="right") % 2 == 0
-                        for i, x in zip(idx, a.ravel())], dtype=bool).reshape(r.shape)
-        return bool(out) if out.ndim == 0 else out
-
-    def to_frame(self):
-        """pandas DataFrame: rpm, depth_m, chatter_freq_hz, kind, n_crossings."""
-        import pandas as pd
-
-        return pd.DataFrame({"rpm": self.rpm, "depth_m": self.depth,
-                             "chatter_freq_hz": self.chatter_freq_hz, "kind": self.kind,
-                             "n_crossings": [c.size for c in self.crossings]})
-
-    def crossings_frame(self):
-        """pandas DataFrame with one row per crossing: rpm, depth_m, kind, chatter_freq_hz."""
-        import pandas as pd
-
-        rows = [(r, d, k, f) for r, ds, ks, fs in zip(self.rpm, self.crossings, self.crossing_kinds,
-                                                     self.crossing_freq_hz)
-                for d, k, f in zip(ds, ks, fs)]
-        return pd.DataFrame(rows, columns=["rpm", "depth_m", "kind", "chatter_freq_hz"])
-
-    def plot(self, ax=None, **kwargs):
-        """Plot the lobes (depth in mm against rpm); see :func:`stability.plot.plot_lobes`."""
-        from stability.plot import plot_lobes
-
-        return plot_lobes(self, ax=ax, **kwargs)
-
-
-@dataclass(frozen=True)
-class StabilityMap:
-    """Spectral radius of the period map on an (rpm, depth) grid.
-
-    Attributes
-    ----------
-    rpm : ndarray, shape (n_rpm,)
-    depth : ndarray, shape (n_depth,)
-        Axial depths (m).
-    spectral_radius : ndarray, shape (n_rpm, n_depth)
-        rho (dimensionless); < 1 is stable.
-    method : str
-    """
-
-    rpm: np.ndarray
-    depth: np.ndarray
-    spectral_radius: np.ndarray
-    method: str
-
-    @property
-    def stable(self) -> np.ndarray:
-        """Boolean grid, True where rho < 1."""
-        return self.spectral_radius < 1.0
-
-    def to_frame(self):
-        """Long-format pandas DataFrame: rpm, depth_m, spectral_radius, stable."""
-        import pandas as pd
-
-        r, a = np.meshgrid(self.rpm, self.depth, indexing="ij")
-        return pd.DataFrame({"rpm": r.ravel(), "depth_m": a.ravel(),
-                             "spectral_radius": self.spectral_radius.ravel(),
-                             "stable": self.stable.ravel()})
-
-    def plot(self, ax=None, **kwargs):
-        """Contour plot of rho with the rho = 1 boundary; see :func:`stability.plot.plot_map`."""
-        from stability.plot import plot_map
-
-        return plot_map(self, ax=ax, **kwargs)
 
 
 # =============================================================================== inputs
@@ -190,15 +58,6 @@ def _check_method(method):
     if method not in METHODS:
         raise InputError("method", method, "one of " + ", ".join(METHODS))
     return method
-
-
-def _rpm_array(rpm):
-    r = val.finite_array("rpm", rpm, ndim=1)
-    if r.size == 0:
-        raise InputError("rpm", "empty", "at least one speed")
-    if np.any(r <= 0):
-        raise InputError("rpm", float(r.min()), "> 0 everywhere")
-    return r
 
 
 def _same_modal(a: ModalModel, b: ModalModel) -> bool:
@@ -244,7 +103,7 @@ _RITZ_RTOL = 1e-10
 def _arnoldi_ritz(phi, k, vectors=False):
     """Ritz values of ``k`` Arnoldi steps on each matrix of the batch ``phi`` (nb, n, n).
 
-    :func:`stability.kernels.arnoldi` (classical Gram-Schmidt with one re-orthogonalization)
+    :func:`stability._lobe_kernels.arnoldi` (classical Gram-Schmidt with one re-orthogonalization)
     from a fixed pseudo-random start vector. Returns the Ritz values (nb, k) and their residual
     norms ``|h_{k+1,k}| |e_k^T y|`` (nb, k) (y the unit eigenvectors of the Hessenberg matrix);
     with ``vectors`` also the basis (nb, k, n) and y.
@@ -469,8 +328,6 @@ def _roots(prob: _SpeedProblem, depth_lo, depth_max, n_scan, hints, island_margi
 
 def _auto_depth_max(modal: ModalModel, cut: Cut) -> float:
     """Ten times the smallest zero-order limiting depth over all speeds (m)."""
-    from stability.zoa import absolute_minimum_depth
-
     return 10.0 * absolute_minimum_depth(modal, cut)
 
 
@@ -686,8 +543,6 @@ def lobes(dyn, cut, rpm=None, method: str = "sd", depth_max: float | None = None
     if rpm is None:
         rpm = np.linspace(5000.0, 25000.0, 400)
     if method == "zoa":
-        from stability.zoa import zoa_lobes
-
         return zoa_lobes(dyn, cut, rpm, depth_max=depth_max)
     return _discrete_lobes(dyn, cut, rpm, method, depth_max, steps, n_scan, island_margin, rtol,
                            sampling, scan_every)

@@ -24,7 +24,7 @@ import numpy as np
 
 from chatterkit import validation as val
 from chatterkit.errors import InputError
-from stability.directional import EngagementIntegrals
+from stability.directional import EngagementIntegrals, specific_force_matrix
 
 
 @dataclass
@@ -138,7 +138,6 @@ class MillingDDE:
                      - self._flute_integral(phi - half, depths)) * scale
         elif sampling == "nodal":
             if self.kappa * depths.max() < 1e-7:
-                from stability.directional import specific_force_matrix
                 v = np.mod(phi, 2.0 * np.pi)
                 g = (v >= self.cut.entry_angle) & (v <= self.cut.exit_angle)
                 k = self.cut.coefficients
@@ -153,7 +152,6 @@ class MillingDDE:
         return self._group(w)
 
     def _nodal_straight(self, phi):
-        from stability.directional import specific_force_matrix
         v = np.mod(phi, 2.0 * np.pi)
         g = (v >= self.cut.entry_angle) & (v <= self.cut.exit_angle)
         k = self.cut.coefficients

@@ -16,14 +16,16 @@ import numpy as np
 
 from chatterkit import validation as val
 from chatterkit.errors import InputError
-from spindle_dyn.frf import FRF, FRFMatrix
-from spindle_dyn.modal_model import ModalModel
+from spindle_dyn.frf.modal_model import ModalModel
+from spindle_dyn.frf.types import FRF, FRFMatrix
+from stability.results import Lobes
+from stability.results import rpm_array as _rpm_array
+from stability.zoa import _depths_at, modal_frequency_grid
 
 
 def _receptance(dyn, component, freq_hz):
     if isinstance(dyn, ModalModel):
-        from stability.zoa import modal_frequency_grid
-
+    
         f = modal_frequency_grid(dyn) if freq_hz is None else val.finite_array(
             "freq_hz", freq_hz, ndim=1, positive=True, increasing=True)
         h = dyn.receptance(f)
@@ -81,8 +83,6 @@ def orthogonal_lobes(dyn, kf: float, rpm, teeth: int = 1, component: str = "xx",
     stability.Lobes
         Method 'orthogonal'; every boundary is a Hopf one.
     """
-    from stability.lobes import Lobes, _rpm_array
-    from stability.zoa import _depths_at
 
     kf = val.positive("kf", kf)
     teeth = val.positive_int("teeth", teeth, 1)

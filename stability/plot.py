@@ -4,13 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from chatterkit.plotting import axes as _ax
 
-def _ax(ax):
-    if ax is None:
-        import matplotlib.pyplot as plt
 
-        _, ax = plt.subplots()
-    return ax
 
 
 def plot_lobes(lobes, ax=None, label=None, show_kind=True, **kwargs):

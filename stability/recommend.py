@@ -43,8 +43,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from chatterkit.errors import InputError
 from chatterkit import validation as val
+from chatterkit.errors import InputError
+from spindle_dyn.frf.modal_model import ModalModel
+from spindle_dyn.frf.speed_dependent import SpeedDependentFRF
+from stability.cut import Cut
+from stability.lobes import critical_depth
+from stability.simulate import simulate as _simulate_cut
 
 REASONS = ("lobe pocket", "power-limited", "torque-limited", "depth-limited", "speed-limited")
 
@@ -382,9 +387,6 @@ def _pockets(y):
 
 def _dynamics_at(dynamics, rpm):
     """A ModalModel at ``rpm`` from a ModalModel or a SpeedDependentFRF with modal models."""
-    from spindle_dyn.modal_model import ModalModel
-    from spindle_dyn.speed_frf import SpeedDependentFRF
-
     if isinstance(dynamics, ModalModel):
         return dynamics
     if isinstance(dynamics, SpeedDependentFRF) and dynamics.modal is not None:
@@ -451,8 +453,6 @@ def recommend(lobes, limits: MachineLimits, cut=None, *, dynamics=None, feed_per
     >>> bool(rec.rpm.max() <= 12000)
     True
     """
-    from stability.cut import Cut
-
     if not isinstance(limits, MachineLimits):
         raise InputError("limits", type(limits).__name__, "a stability.MachineLimits")
     many = isinstance(lobes, (list, tuple))
@@ -627,15 +627,13 @@ def _row(c, limits, n, a, fz, lobe_depth, reason, speed_margin):
 
 def _verify_depth(row, dynamics, c, method, sf, tol, limits, fz):
     """Independent critical depth at the candidate's speed and the ends of its window."""
-    import stability
-
     n = row["rpm"]
     speeds = [n] if tol == 0.0 else [n * (1 - tol), n, min(n * (1 + tol), _top_rpm(dynamics, n * (1 + tol)))]
     crit = []
     for s in speeds:
         dyn_s = _dynamics_at(dynamics, s)
         d = dyn_s if dyn_s is not None else dynamics
-        crit.append(float(stability.critical_depth(d, c, rpm=s, method=method)))
+        crit.append(float(critical_depth(d, c, rpm=s, method=method)))
     a_crit = min(crit)
     row["sd_critical_depth"] = a_crit
     if row["axial_depth"] * sf > a_crit:
@@ -656,9 +654,7 @@ def _top_rpm(dynamics, n):
 
 
 def _simulate_one(dyn, cut, rpm, depth, fz, revolutions, steps_per_tooth):
-    import stability
-
-    return stability.simulate(dyn, cut, rpm=rpm, axial_depth=depth, feed_per_tooth=fz,
+    return _simulate_cut(dyn, cut, rpm=rpm, axial_depth=depth, feed_per_tooth=fz,
                               revolutions=revolutions, steps_per_tooth=steps_per_tooth)
 
 

@@ -27,6 +27,9 @@ from pathlib import Path
 import numpy as np
 
 from chatterkit.errors import InputError
+from spindle_dyn.frf.modal_model import ModalModel
+from spindle_dyn.frf.speed_dependent import SpeedDependentFRF
+from spindle_dyn.frf.types import FRFMatrix
 
 LIMITATIONS = [
     "Stability lobes come from the linearised regenerative chatter model (zero-order, "
@@ -267,9 +270,6 @@ def _kv_table(items, key="quantity", value="value"):
 
 def _frfs_at(dynamics, frf_rpm, freq_hz):
     """(freq_hz, [H (n,2,2)], [labels]) for the FRF figure."""
-    from spindle_dyn.frf import FRFMatrix
-    from spindle_dyn.modal_model import ModalModel
-    from spindle_dyn.speed_frf import SpeedDependentFRF
 
     if isinstance(dynamics, SpeedDependentFRF):
         speeds = frf_rpm

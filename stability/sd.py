@@ -17,7 +17,7 @@ import numpy as np
 
 from chatterkit import validation as val
 from chatterkit.errors import InputError
-from stability import kernels
+from stability import _lobe_kernels as kernels
 from stability.milling_dde import MillingDDE
 
 DEFAULT_STEPS = 60

@@ -7,7 +7,7 @@ that the chip thickness is taken from the surface left by whichever earlier toot
 (several revolutions back when teeth miss), no force when the chip thickness is not positive
 (the tool leaves the cut), any number of modes (each propagated exactly over a step), helix by
 axial slices, variable pitch, per-tooth radial runout, edge forces. The loop itself is
-:func:`stability.kernels_timedomain.milling_kernel`.
+:func:`stability._simulate_kernels.milling_kernel`.
 
 Chatter detection (Honeycutt & Schmitz 2016, "A new metric for automated stability
 identification in time domain milling simulation", J. Manuf. Sci. Eng. 138(7):074501):
@@ -51,10 +51,10 @@ import numpy as np
 
 from chatterkit import validation as val
 from chatterkit.errors import ChatterkitWarning, InputError
-from spindle_dyn.modal_model import ModalModel
-from spindle_dyn.speed_frf import SpeedDependentFRF
+from spindle_dyn.frf.modal_model import ModalModel
+from spindle_dyn.frf.speed_dependent import SpeedDependentFRF
 from stability.cut import Cut
-from stability.kernels_timedomain import milling_kernel, milling_loop_numpy
+from stability._simulate_kernels import milling_kernel, milling_loop_numpy
 
 #: Normalised Honeycutt-Schmitz metric above which the once-per-period samples are taken as
 #: not repeating (1% of the vibration peak-to-peak).

@@ -23,10 +23,12 @@ import numpy as np
 
 from chatterkit import validation as val
 from chatterkit.errors import ChatterkitWarning, InputError
-from spindle_dyn.frf import FRFMatrix
-from spindle_dyn.modal_model import ModalModel
-from spindle_dyn.speed_frf import SpeedDependentFRF
+from spindle_dyn.frf.modal_model import ModalModel
+from spindle_dyn.frf.speed_dependent import SpeedDependentFRF
+from spindle_dyn.frf.types import FRFMatrix
 from stability.directional import alpha_matrix
+from stability.results import Lobes
+from stability.results import rpm_array as _rpm_array
 
 
 def _check_uniform(cut):
@@ -189,10 +191,8 @@ def zoa_lobes(dyn, cut, rpm, depth_max=None, freq_hz=None):
 
     Returns
     -------
-    stability.lobes.Lobes
+    stability.results.Lobes
     """
-    from stability.lobes import Lobes, _rpm_array
-
     _check_uniform(cut)
     rpm = _rpm_array(rpm)
     n_teeth = cut.tool.flutes

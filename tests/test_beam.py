@@ -1,4 +1,4 @@
-"""Element-level checks of the Timoshenko beam (spindle_dyn.beam).
+"""Element-level checks of the Timoshenko beam (spindle_dyn.rotor.beam).
 
 Independent references: the closed-form patterns are compared with Gauss integration of
 Nelson's (1980) Timoshenko shape functions; matrix laws (symmetry, skew gyroscopic matrix,
@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 import spindle_dyn as sd
-from spindle_dyn.beam import (_XY, _XZ, _plane_patterns, cowper_shear_factor, element_matrices,
+from spindle_dyn.rotor.beam import (_XY, _XZ, _plane_patterns, cowper_shear_factor, element_matrices,
                               shape_functions)
 from chatterkit.errors import InputError
 

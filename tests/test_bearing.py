@@ -1,4 +1,4 @@
-"""The Jones angular-contact ball bearing (spindle_dyn.bearing, spindle_dyn.kernels).
+"""The Jones angular-contact ball bearing (spindle_dyn.bearings.angular_contact, spindle_dyn.bearings._kernels).
 
 Sources of reference numbers:
 - Cao & Altintas (2004), J. Mech. Des. 126:1089, eqs. 24-42 (the model) and Fig. 15 (speed).
@@ -19,7 +19,7 @@ from scipy import optimize
 
 import spindle_dyn as sd
 from chatterkit.errors import ConvergenceError, InputError
-from spindle_dyn import kernels
+from spindle_dyn.bearings import _kernels as kernels
 
 SI3N4 = sd.Material(E=315e9, nu=0.26, rho=3200.0)
 STEEL = sd.Material(E=207.5e9, nu=0.3, rho=7800.0)

@@ -10,8 +10,8 @@ import pandas as pd
 import pytest
 
 from chatterkit import InputError
-from chatterkit.cli import main
-from chatterkit.spec import EXAMPLE_SPEC, SpecError, load_spec, parse_spec
+from chatterkit.app.cli import main
+from chatterkit.app.spec import EXAMPLE_SPEC, SpecError, load_spec, parse_spec
 
 # A small modal spec (the Insperger & Stepan 2004 benchmark mode in x and y) that runs in seconds.
 MODAL_SPEC = textwrap.dedent("""\
@@ -130,7 +130,7 @@ def test_unknown_bearing_name(tmp_path):
 
 
 def test_help_is_fast_and_imports_nothing_heavy():
-    code = ("import sys\nfrom chatterkit.cli import main\n"
+    code = ("import sys\nfrom chatterkit.app.cli import main\n"
             "try:\n    main(['--help'])\nexcept SystemExit:\n    pass\n"
             "heavy = [m for m in ('numpy', 'scipy', 'matplotlib', 'numba', 'pandas', 'stability', 'spindle_dyn')"
             " if m in sys.modules]\nprint('HEAVY', heavy)\n")
@@ -215,7 +215,7 @@ def test_report_on_a_reduced_example_spindle_spec(tmp_path, capsys):
 
 def test_measured_frf_spec(tmp_path):
     import spindle_dyn as sd
-    from chatterkit.analysis import run
+    from chatterkit.app.pipeline import run
 
     true = sd.ModalModel.uncoupled(x=[(900.0, 0.02, 2e7)], y=[(950.0, 0.02, 2.2e7)])
     f = np.arange(50.0, 2500.0, 2.0)
@@ -257,7 +257,7 @@ def _blas_env_after_cli(extra_env):
     env = {k: v for k, v in os.environ.items()
            if k not in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")}
     env.update(extra_env)
-    code = ("import os, sys\nfrom chatterkit import cli\n"
+    code = ("import os, sys\nfrom chatterkit.app import cli\n"
             "changed = cli._single_thread_blas()\nimport numpy\n"
             "print('BLAS', changed, [os.environ.get(v) for v in cli._BLAS_THREAD_VARS])\n")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60,

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import spindle_dyn as sd
-from spindle_dyn.frf_io import FRFFileError
+from spindle_dyn.frf.io import FRFFileError
 
 # single-mode oscillator: k = 2e7 N/m, f_n = 800 Hz, zeta = 0.03 (m = k / omega_n^2)
 K, FN, ZETA = 2.0e7, 800.0, 0.03
@@ -158,7 +158,7 @@ def test_npz_and_uff_errors(tmp_path):
 
 
 def test_failed_write_leaves_the_old_file(tmp_path, frf, monkeypatch):
-    import spindle_dyn.frf_io as io
+    import spindle_dyn.frf.io as io
 
     path = tmp_path / "tap.csv"
     frf.write(path)

@@ -1,4 +1,4 @@
-"""Hertz point contact (spindle_dyn.hertz).
+"""Hertz point contact (spindle_dyn.bearings.hertz).
 
 Sources: Hertz' theory as in Johnson, Contact Mechanics (1985), ch. 3-4 (circular contact:
 a = (3 Q R / (4 E*))^(1/3), delta = a^2 / R, for a sphere of radius R on a plane), and
@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import spindle_dyn as sd
-from spindle_dyn import hertz
+from spindle_dyn.bearings import hertz
 
 
 def test_circular_contact_limit_matches_johnson():

@@ -1,4 +1,4 @@
-"""Receptance coupling (spindle_dyn.rcsa) against finite elements and closed forms."""
+"""Receptance coupling (spindle_dyn.frf.rcsa) against finite elements and closed forms."""
 
 import math
 
@@ -9,7 +9,7 @@ from scipy.optimize import brentq
 
 import spindle_dyn as sd
 import tooling as tl
-from spindle_dyn.rcsa import BeamModel, couple
+from spindle_dyn.frf.rcsa import BeamModel, couple
 
 STEEL_SD = sd.Material(E=210e9, nu=0.29, rho=7850.0)
 STEEL = tl.ElasticMaterial(210e9, 0.29, 7850.0)

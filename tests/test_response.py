@@ -6,7 +6,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 import spindle_dyn as sd
-from spindle_dyn import response
+from spindle_dyn.rotor import response
 from chatterkit.errors import InputError
 
 from test_rotor_modes import FRISWELL_STEEL, friswell_rotor
@@ -134,7 +134,7 @@ def test_receptance_object_and_bad_frequencies():
 
 
 def test_modal_frf_kernel_matches_numpy_twin():
-    from spindle_dyn.kernels import modal_frf_kernel, modal_frf_numpy
+    from spindle_dyn.rotor._kernels import modal_frf_kernel, modal_frf_numpy
 
     rng = np.random.default_rng(3)
     lam = -rng.uniform(1, 10, 12) + 1j * rng.uniform(-500, 500, 12)

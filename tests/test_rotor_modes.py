@@ -120,7 +120,7 @@ def test_scatter_coupling_equals_bearing():
     s1 = with_link.matrices(6000.0)
     s2 = without.matrices(6000.0).add(K=extra)
     assert abs(s1.K - s2.K).max() == 0.0
-    from spindle_dyn.modal import modes
+    from spindle_dyn.rotor.modal import modes
     assert modes(s2, 6).freq_hz == pytest.approx(with_link.modes(6000.0, 6).freq_hz, rel=1e-12)
 
 

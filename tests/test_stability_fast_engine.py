@@ -64,7 +64,7 @@ def test_fast_lobes_equal_reference_lobes(coupled, monkeypatch):
 
 
 def test_arnoldi_kernel_matches_numpy_twin(coupled):
-    from stability import kernels
+    from stability import _lobe_kernels as kernels
 
     dyn, cut = coupled
     prob = L._SpeedProblem(dyn, cut, 14000.0, "sd", 60, "average")

@@ -5,7 +5,7 @@ import pytest
 
 import stability
 import tooling
-from stability import kernels, sd
+from stability import _lobe_kernels as kernels, sd
 from stability.milling_dde import MillingDDE
 
 # Insperger & Stepan (2004) 1-DOF benchmark: m = 0.03993 kg, f_n = 922 Hz, zeta = 0.011,

@@ -1,0 +1,162 @@
+"""The commands of the ``chatterkit`` command line (:mod:`chatterkit.app.cli` parses, this runs).
+
+Imported by :func:`chatterkit.app.cli.main` only after the argument parsing and the BLAS thread
+setting, so ``chatterkit --help`` stays light and numpy starts with one BLAS thread.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from chatterkit.app import pipeline
+from chatterkit.app.progress import Progress
+from chatterkit.app.spec import EXAMPLE_SPEC, load_spec
+from chatterkit.errors import InputError
+from stability.report import atomic_write_text, output_paths
+
+
+def _progress(args):
+    return Progress(enabled=not getattr(args, "quiet", False))
+
+
+def _write_csv(frame, output):
+    if output:
+        out = Path(output)
+        if out.parent and not out.parent.exists():
+            out.parent.mkdir(parents=True, exist_ok=True)
+        atomic_write_text(out, frame.to_csv(index=False))
+    else:
+        sys.stdout.write(frame.to_csv(index=False))
+
+
+def _check_output_file(output):
+    """Fail early for an output file whose directory cannot be written."""
+    if not output:
+        return
+    output_paths(Path(output).parent if str(Path(output).parent) else ".")
+
+
+def _cmd_report(args):
+    output_paths(args.output, pdf=args.pdf)        # unwritable: fail before any work
+    prog = _progress(args)
+    t0 = time.perf_counter()
+    spec = load_spec(args.spec)
+    prog.message(f"chatterkit report: {spec.source} -> {args.output}")
+    res = pipeline.run(spec, jobs=args.jobs, progress=prog, report_dir=args.output, pdf=args.pdf)
+    rec = res.recommendation
+    prog.message(f"done in {time.perf_counter() - t0:.1f} s: "
+                 + ", ".join(f"{k} {v:.1f} s" for k, v in res.timings.items()))
+    html, pdf = output_paths(args.output, pdf=args.pdf)
+    print(html)
+    if pdf is not None:
+        print(pdf)
+    if rec is not None and rec.rows:
+        cols = ["rank", "rpm", "axial_depth", "radial_depth", "mrr_cm3_min", "power_w", "reason", "time_domain"]
+        frame = rec.to_frame()[cols].copy()
+        frame["axial_depth"] *= 1e3
+        frame["radial_depth"] *= 1e3
+        frame = frame.rename(columns={"axial_depth": "a_p_mm", "radial_depth": "a_e_mm"})
+        print(frame.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
+    return 0
+
+
+def _cmd_lobes(args):
+    _check_output_file(args.output)
+    prog = _progress(args)
+    spec = load_spec(args.spec)
+    method = args.method or spec["analysis"]["method"]
+    an = spec["analysis"]
+    if spec["spindle"]["model"] == "example":
+        sp = pipeline.build_spindle(spec)
+        speeds = np.linspace(0.0, an["rpm_max"], an["n_spindle_speeds"])
+        prog(0, 1, "spindle FRFs")
+        dyn = sp.speed_frf(rpm=speeds, freq_hz=spec.freq_grid(), preload=spec["spindle"]["preload"],
+                           point="tool_tip", n_modal=an["n_mode_pairs"])
+        prog(1, 1, "spindle FRFs")
+    elif spec["spindle"]["model"] == "modal":
+        dyn = pipeline._modal_from_spec(spec)
+    else:
+        dyn = pipeline._measured_from_spec(spec)[1]
+    executor = None
+    if args.jobs > 1:
+        executor = ProcessPoolExecutor(max_workers=args.jobs)
+    frames = []
+    try:
+        for cut in spec.cuts():
+            lob = pipeline.compute_lobes(dyn, cut, spec.rpm_grid(), method, an["depth_max"], executor, prog,
+                                         f"lobes a_e={cut.radial_depth * 1e3:.3g} mm")
+            df = lob.to_frame() if hasattr(lob, "to_frame") else pd.DataFrame({"rpm": lob.rpm, "depth": lob.depth})
+            df.insert(0, "radial_depth", cut.radial_depth)
+            frames.append(df)
+    finally:
+        if executor is not None:
+            executor.shutdown(cancel_futures=True)
+    _write_csv(pd.concat(frames, ignore_index=True), args.output)
+    return 0
+
+
+def _cmd_campbell(args):
+    _check_output_file(args.output)
+    prog = _progress(args)
+    spec = load_spec(args.spec)
+    if spec["spindle"]["model"] != "example":
+        raise InputError("[spindle] model", spec["spindle"]["model"],
+                         "'example' (a Campbell diagram needs the spindle model)")
+    sp = pipeline.build_spindle(spec)
+    rpm = np.linspace(0.0, spec["limits"]["max_rpm"], max(2, args.n_speeds))
+    prog(0, 1, "Campbell diagram")
+    df = sp.campbell(rpm=rpm, preload=spec["spindle"]["preload"], n=args.modes, kind="lateral").to_frame()
+    prog(1, 1, "Campbell diagram")
+    _write_csv(df, args.output)
+    return 0
+
+
+def _cmd_frf(args):
+    _check_output_file(args.output)
+    prog = _progress(args)
+    spec = load_spec(args.spec)
+    model = spec["spindle"]["model"]
+    f = spec.freq_grid()
+    rows = []
+    if model == "example":
+        sp = pipeline.build_spindle(spec)
+        speeds = np.asarray(sorted(set(args.rpm or [0.0, spec["analysis"]["rpm_max"]])), dtype=float)
+        prog(0, 1, "spindle FRFs")
+        sfrf = sp.speed_frf(rpm=speeds, freq_hz=f, preload=spec["spindle"]["preload"], point="tool_tip",
+                            n_modal=spec["analysis"]["n_mode_pairs"])
+        prog(1, 1, "spindle FRFs")
+        for i, n in enumerate(sfrf.rpm):
+            rows.append((float(n), sfrf.freq_hz, sfrf.values[i]))
+    elif model == "modal":
+        m = pipeline._modal_from_spec(spec)
+        rows.append((np.nan, f, m.receptance(f)))
+    else:
+        meas, _ = pipeline._measured_from_spec(spec)
+        rows.append((np.nan, meas.freq_hz, meas.matrix))
+    frames = []
+    for n, fr, h in rows:
+        d = {"rpm": np.full(fr.size, n), "freq_hz": fr}
+        for a, name_a in enumerate("xy"):
+            for b, name_b in enumerate("xy"):
+                d[f"{name_a}{name_b}_real"] = h[:, a, b].real
+                d[f"{name_a}{name_b}_imag"] = h[:, a, b].imag
+        frames.append(pd.DataFrame(d))
+    _write_csv(pd.concat(frames, ignore_index=True), args.output)
+    return 0
+
+
+def example_spec(args):
+    """``chatterkit example-spec``: print the commented example specification."""
+    sys.stdout.write(EXAMPLE_SPEC)
+    return 0
+
+
+#: command name -> handler(args) -> exit status
+HANDLERS = {"report": _cmd_report, "lobes": _cmd_lobes, "campbell": _cmd_campbell, "frf": _cmd_frf,
+            "example-spec": example_spec}

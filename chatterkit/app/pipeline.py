@@ -1,0 +1,472 @@
+"""The whole job behind ``chatterkit report``: from a specification to dynamics, lobes,
+recommended speeds, time-domain checks and the report.
+
+Steps (each timed, with progress on stderr):
+
+1. dynamics: the spindle model's tool-tip FRFs at ``n_spindle_speeds`` speeds from 0 to the top
+   lobe speed (``model = "example"``), or the given modal model, or a measured FRF fitted with
+   modes;
+2. spindle extras (spindle model only): Campbell diagram, bearing stiffness against speed and the
+   schematic;
+3. lobes with the dynamics of each speed, and with the standstill dynamics (spindle model);
+4. recommended speeds (:func:`stability.recommend`) with the semi-discretization check and the
+   time-domain check of each recommendation;
+5. the report (:func:`stability.report`).
+
+Sweeps run in parallel with ``jobs > 1`` (a ``concurrent.futures.ProcessPoolExecutor``; the
+lobe speeds are split in contiguous chunks).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+import spindle_dyn as sd
+import stability
+from chatterkit.app.spec import SpecError
+from chatterkit.errors import InputError
+from spindle_dyn.frf.modal_model import ModalModel
+from spindle_dyn.frf.speed_dependent import SpeedDependentFRF
+from spindle_dyn.frf.types import FRFMatrix
+from stability.report import output_paths
+
+
+@dataclass
+class Analysis:
+    """Everything computed for one specification.
+
+    Attributes
+    ----------
+    spec : chatterkit.app.spec.Spec
+        The validated input.
+    cuts : list of stability.Cut
+        One per radial depth.
+    dynamics : SpeedDependentFRF or ModalModel
+        Tool-point dynamics used for the lobes.
+    static_dynamics : ModalModel or None
+        Standstill dynamics (spindle model only).
+    measured : FRFMatrix or None
+        The measured FRF (``model = "frf"``).
+    spindle : object or None
+        The spindle model.
+    lobes : list
+        Lobes per cut (speed-dependent when a spindle model is used).
+    static_lobes : list or None
+        Lobes per cut with the standstill dynamics.
+    recommendation : stability.recommend.Recommendation
+        Ranked operating points.
+    campbell : pandas.DataFrame or None
+        Campbell diagram.
+    bearing_stiffness : pandas.DataFrame or None
+        Bearing stiffness against speed.
+    schematic : dict or None
+        Spindle geometry for the report's schematic.
+    timings : dict
+        Seconds per step.
+    """
+
+    spec: object
+    cuts: list
+    dynamics: object = None
+    static_dynamics: object = None
+    measured: object = None
+    spindle: object = None
+    lobes: list = field(default_factory=list)
+    static_lobes: list | None = None
+    recommendation: object = None
+    campbell: object = None
+    bearing_stiffness: object = None
+    schematic: dict | None = None
+    timings: dict = field(default_factory=dict)
+
+
+#: Number of contiguous speed chunks of a lobe sweep (progress steps and parallel tasks).
+LOBE_CHUNKS = 8
+
+
+def _noop(*_a, **_k):
+    return None
+
+
+# ---------------------------------------------------------------------- dynamics
+def build_spindle(spec):
+    """The spindle model of a ``model = "example"`` spec: the built-in seed spindle
+    (:func:`spindle_dyn.spindle.examples.seed_spindle`) with the spec's bearings, mounting and tool.
+
+    Parameters
+    ----------
+    spec : chatterkit.app.spec.Spec
+        Validated specification.
+
+    Returns
+    -------
+    spindle_dyn.Spindle
+    """
+
+    s = spec["spindle"]
+    bearings = (sd.bearing_catalog[s["front_bearing"]], sd.bearing_catalog[s["rear_bearing"]])
+    # "flange": held in the machine's spindle head by springs at both housing ends; "free": hung
+    # free-free on soft supports as in the seed's tap tests (rigid-body modes at a few Hz)
+    mounting = sd.FlangeMount(positions=(0.03, 0.45)) if s["mounting"] == "flange" else None
+    sp = sd.examples.seed_spindle(mounting=mounting, bearings=bearings)
+    try:
+        tool = sd.examples.seed_tool(stick_out=s["tool_stickout"], diameter=spec["tool"]["diameter"])
+    except InputError as exc:
+        key = "[spindle] tool_stickout" if exc.field == "stick_out" else "[tool] diameter"
+        value = s["tool_stickout"] if exc.field == "stick_out" else spec["tool"]["diameter"]
+        raise SpecError(spec.source, key, value,
+                        f"the example holder and tool need {exc.field} {exc.allowed}") from None
+    return sp.with_tool(tool)
+
+
+def schematic_of(spindle) -> dict:
+    """Geometry of a spindle model for :func:`stability.report_plots.figure_schematic`.
+
+    Parameters
+    ----------
+    spindle : spindle_dyn.Spindle
+        The model.
+
+    Returns
+    -------
+    dict
+        shaft / housing sections (x0, x1, d_out, d_in) in m, bearings (x, radius, name), disks,
+        output points.
+    """
+    def stack(sections, x0):
+        out = []
+        for length, d_out, d_in in sections:
+            out.append((x0, x0 + length, d_out, d_in))
+            x0 += length
+        return out
+
+    shaft = stack(spindle.shaft, 0.0)
+    housing = stack(spindle.housing, spindle.housing_start)
+    if spindle.sleeve is not None:
+        housing += stack(spindle.sleeve.sections, spindle.sleeve.x_start)
+    if spindle.tool is not None:
+        # holder and tool from the gauge line (spindle nose, x = 0) out to the tip (x < 0)
+        x = 0.0
+        for sec in spindle.tool.sections():
+            shaft.append((-(x + sec.length), -x, sec.d_out, sec.d_in))
+            x += sec.length
+    bearings = []
+    for bs in spindle.bearing_sets:
+        dm = float(bs.bearing.pitch_diameter)
+        for label, x in zip(bs.labels, bs.positions):
+            bearings.append((float(x), dm / 2.0, label))
+    disks = []
+    for d in spindle.disks:
+        local = [sec for sec in shaft if sec[0] <= d.x <= sec[1]]
+        do = 1.5 * (local[0][2] if local else max(sec[2] for sec in shaft))
+        disks.append((float(d.x), do, d.name or "disk"))
+    points = {"nose": 0.0}
+    if spindle.tip_x is not None:
+        points["tool_tip"] = float(spindle.tip_x)
+    return {"shaft": shaft, "housing": housing, "bearings": bearings, "disks": disks, "points": points}
+
+
+def _modal_from_spec(spec):
+
+    s = spec["spindle"]
+    return ModalModel.uncoupled(x=list(s["x"]), y=list(s["y"]), label="tool point (spec)")
+
+
+def _measured_from_spec(spec):
+    """(FRFMatrix, fitted ModalModel) from the spec's FRF files."""
+
+    s = spec["spindle"]
+    fx = sd.read_frf(s["frf_x"])
+    fy = sd.read_frf(s["frf_y"]) if s["frf_y"] else fx
+    if fy.freq_hz.shape != fx.freq_hz.shape or np.any(fy.freq_hz != fx.freq_hz):
+        raise InputError("[spindle] frf_y", s["frf_y"], "the same frequencies as frf_x")
+    measured = FRFMatrix(fx.freq_hz, xx=fx.receptance, yy=fy.receptance, label="measured")
+    mx = sd.fit_modal(fx, n_modes=s["n_modes"], direction="x")
+    my = sd.fit_modal(fy, n_modes=s["n_modes"], direction="y")
+    return measured, sd.ModalModel.combine(mx, my, label="fitted to the measured FRF")
+
+
+def _split(a, n):
+    n = max(1, min(n, len(a)))
+    return [c for c in np.array_split(np.asarray(a), n) if c.size]
+
+
+def merge_lobes(parts):
+    """Concatenate lobes computed over contiguous speed chunks into one result of the same type.
+
+    Parameters
+    ----------
+    parts : sequence of Lobes
+        Chunks in increasing speed order.
+
+    Returns
+    -------
+    Lobes
+    """
+    parts = list(parts)
+    if len(parts) == 1:
+        return parts[0]
+    first = parts[0]
+    n0 = np.asarray(first.rpm).size
+    if not dataclasses.is_dataclass(first):
+        raise InputError("lobes", type(first).__name__, "a dataclass result to merge")
+    changes = {}
+    for f in dataclasses.fields(first):
+        v = getattr(first, f.name)
+        if isinstance(v, np.ndarray) and v.ndim >= 1 and v.shape[0] == n0:
+            changes[f.name] = np.concatenate([np.asarray(getattr(p, f.name)) for p in parts], axis=0)
+        elif isinstance(v, (list, tuple)) and len(v) == n0 and f.name != "rpm":
+            changes[f.name] = type(v)(x for p in parts for x in getattr(p, f.name))
+    return dataclasses.replace(first, **changes)
+
+
+def _lobes_chunk(dyn, cut, rpm, method, depth_max):
+
+    return stability.lobes(dyn, cut, rpm=rpm, method=method, depth_max=depth_max)
+
+
+def compute_lobes(dynamics, cut, rpm, method, depth_max, executor=None, progress=_noop, label="lobes"):
+    """Lobes over ``rpm`` in contiguous chunks (in parallel with an executor), with progress.
+
+    Parameters
+    ----------
+    dynamics : ModalModel, FRFMatrix or SpeedDependentFRF
+        Tool-point dynamics.
+    cut : stability.Cut
+        The cut.
+    rpm : array_like
+        Speeds (rev/min).
+    method : str
+        'sd', 'fd' or 'zoa'.
+    depth_max : float
+        Deepest cut examined (m).
+    executor : concurrent.futures.Executor, optional
+        Parallel workers.
+    progress : callable
+        ``progress(done, total, label)``.
+    label : str
+        Progress label.
+
+    Returns
+    -------
+    Lobes
+    """
+    # the same chunks whatever the number of workers, so serial and parallel results are equal
+    # (the lobe engine warm-starts each speed from its neighbour inside a chunk)
+    chunks = _split(rpm, LOBE_CHUNKS if method != "zoa" else 1)
+    progress(0, len(chunks), label)
+    parts = []
+    if executor is None:
+        for k, ch in enumerate(chunks):
+            parts.append(_lobes_chunk(dynamics, cut, ch, method, depth_max))
+            progress(k + 1, len(chunks), label)
+    else:
+        futs = [executor.submit(_lobes_chunk, dynamics, cut, ch, method, depth_max) for ch in chunks]
+        for k, f in enumerate(futs):
+            parts.append(f.result())
+            progress(k + 1, len(chunks), label)
+    return merge_lobes(parts)
+
+
+def _speed_frf_chunk(spindle, rpm, freq_hz, preload, n_modal=1):
+    return spindle.speed_frf(rpm=rpm, freq_hz=freq_hz, preload=preload, point="tool_tip", n_modal=n_modal)
+
+
+def _bearing_rows(spindle, rpm, preload):
+    rows = []
+    guess = None
+    for n in rpm:
+        op = spindle.operating_point(rpm=float(n), preload=preload, guess=guess)
+        guess = op
+        tab = op.bearings.reset_index()
+        name_col = next((c for c in ("bearing", "name", "label", "index") if c in tab.columns), None)
+        for i, r in tab.iterrows():
+            rows.append({"rpm": float(n), "bearing": str(r[name_col]) if name_col else f"bearing {i + 1}",
+                         "k_radial": float(r["k_radial"]), "k_axial": float(r["k_axial"])})
+    import pandas as pd
+
+    return pd.DataFrame(rows)
+
+
+def run(spec, jobs: int = 1, progress=None, report_dir=None, pdf: bool = False) -> Analysis:
+    """Run the whole analysis of a specification, optionally writing the report.
+
+    Parameters
+    ----------
+    spec : chatterkit.app.spec.Spec
+        Validated specification (see :func:`chatterkit.app.spec.load_spec`).
+    jobs : int
+        Parallel worker processes for the sweeps (1: none).
+    progress : callable, optional
+        ``progress(done, total, label)``; may also have ``.message(text)``.
+    report_dir : str or os.PathLike, optional
+        Write ``report.html`` (and ``report.pdf`` with ``pdf=True``) there. Its writability is
+        checked before any computation.
+    pdf : bool
+        Also write the PDF.
+
+    Returns
+    -------
+    Analysis
+    """
+
+    progress = progress or _noop
+    say = getattr(progress, "message", _noop)
+    if report_dir is not None:
+        output_paths(report_dir, pdf=pdf)                 # fail before any work
+    cuts = spec.cuts()
+    limits = spec.limits()
+    an = spec["analysis"]
+    rpm = spec.rpm_grid()
+    freq = spec.freq_grid()
+    model = spec["spindle"]["model"]
+    result = Analysis(spec=spec, cuts=cuts)
+    t = result.timings
+    executor = None
+    if jobs > 1:
+        from concurrent.futures import ProcessPoolExecutor
+
+        executor = ProcessPoolExecutor(max_workers=jobs)
+    try:
+        t0 = time.perf_counter()
+        if model == "example":
+            sp = build_spindle(spec)
+            result.spindle = sp
+            preload = spec["spindle"]["preload"]
+            speeds = np.unique(np.concatenate(([0.0], np.linspace(0.0, an["rpm_max"], an["n_spindle_speeds"]))))
+            say(f"spindle model: tool-tip FRFs at {speeds.size} speeds, 0-{an['rpm_max']:.0f} rpm")
+            progress(0, speeds.size, "spindle FRFs")
+            if executor is not None and speeds.size >= 2 * jobs:
+                futs = [executor.submit(_speed_frf_chunk, sp, ch, freq, preload, an["n_mode_pairs"])
+                        for ch in _split(speeds, jobs)]
+                parts = [f.result() for f in futs]
+                result.dynamics = _merge_speed_frf(parts)
+            else:
+                result.dynamics = _speed_frf_chunk(sp, speeds, freq, preload, an["n_mode_pairs"])
+            progress(speeds.size, speeds.size, "spindle FRFs")
+            if result.dynamics.modal is None:
+                raise InputError("speed_frf", "no modal models", "modal models per rpm (needed by sd and simulate)")
+            result.static_dynamics = result.dynamics.modal[0]
+            t["spindle FRFs"] = time.perf_counter() - t0
+            t0 = time.perf_counter()
+            camp_rpm = np.linspace(0.0, max(an["rpm_max"], limits.max_rpm), 7)
+            progress(0, 2, "Campbell, bearings")
+            result.campbell = sp.campbell(rpm=camp_rpm, preload=preload, n=8, kind="lateral").to_frame()
+            progress(1, 2, "Campbell, bearings")
+            result.bearing_stiffness = _bearing_rows(sp, camp_rpm, preload)
+            progress(2, 2, "Campbell, bearings")
+            result.schematic = schematic_of(sp)
+            t["Campbell, bearings"] = time.perf_counter() - t0
+        elif model == "modal":
+            result.dynamics = _modal_from_spec(spec)
+        else:
+            result.measured, result.dynamics = _measured_from_spec(spec)
+        t0 = time.perf_counter()
+        result.lobes = []
+        for k, cut in enumerate(cuts):
+            lab = f"lobes a_e={cut.radial_depth * 1e3:.3g} mm"
+            result.lobes.append(compute_lobes(result.dynamics, cut, rpm, an["method"], an["depth_max"],
+                                              executor, progress, lab))
+        t["lobes"] = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        result.recommendation = stability.recommend(
+            result.lobes, limits, cuts, dynamics=result.dynamics,
+            feed_per_tooth=spec["operation"]["feed_per_tooth"], n_best=an["n_best"],
+            speed_tolerance=an["speed_tolerance"], verify_method="sd",
+            simulate=an["simulate"], revolutions=an["revolutions"], executor=executor, progress=progress)
+        t["recommendation"] = time.perf_counter() - t0
+        if result.static_dynamics is not None:
+            # standstill lobes for the width the report shows (that of the best recommendation)
+            t0 = time.perf_counter()
+            k = shown_width(result)
+            result.static_lobes = [None] * len(cuts)
+            result.static_lobes[k] = compute_lobes(
+                result.static_dynamics, cuts[k], rpm, an["method"], an["depth_max"], executor, progress,
+                f"static lobes a_e={cuts[k].radial_depth * 1e3:.3g} mm")
+            t["static lobes"] = time.perf_counter() - t0
+    finally:
+        if executor is not None:
+            executor.shutdown(wait=True, cancel_futures=True)
+    if report_dir is not None:
+        t0 = time.perf_counter()
+        write_report(result, report_dir, pdf=pdf, progress=progress)
+        t["report"] = time.perf_counter() - t0
+    return result
+
+
+def shown_width(result) -> int:
+    """Index of the cut whose lobes the report shows: that of the best recommendation."""
+    rec = result.recommendation
+    if rec is not None and rec.rows and len(result.cuts) > 1:
+        return [c.radial_depth for c in result.cuts].index(rec.rows[0]["radial_depth"])
+    return 0
+
+
+def _merge_speed_frf(parts):
+
+    parts = sorted(parts, key=lambda p: p.rpm[0])
+    modal = None
+    if all(p.modal is not None for p in parts):
+        modal = tuple(m for p in parts for m in p.modal)
+    return SpeedDependentFRF(np.concatenate([p.rpm for p in parts]), parts[0].freq_hz,
+                             np.concatenate([p.values for p in parts]), modal, parts[0].point)
+
+
+def write_report(result: Analysis, report_dir, pdf: bool = False, progress=None):
+    """Write the report of an :class:`Analysis`.
+
+    Parameters
+    ----------
+    result : Analysis
+        Computed analysis.
+    report_dir : str or os.PathLike
+        Output directory or ``.html`` file.
+    pdf : bool
+        Also write a PDF.
+    progress : callable, optional
+        Progress reporter.
+
+    Returns
+    -------
+    stability.report.ReportFiles
+    """
+
+    spec = result.spec
+    rec = result.recommendation
+    best = shown_width(result)
+    tool = result.cuts[0].tool
+    coef = result.cuts[0].coefficients
+    li = spec["limits"]
+    inputs = [("spec", spec.source), ("dynamics", {"example": "spindle model (speed-dependent FRFs)",
+                                                   "modal": "modal model from the spec",
+                                                   "frf": "measured FRF, fitted modal model"}[spec["spindle"]["model"]]),
+              ("tool", f"D = {tool.diameter * 1e3:g} mm, {tool.flutes} flutes, helix {tool.helix_deg:g} deg"),
+              ("cutting coefficients", f"ktc = {coef.ktc:.4g} N/m^2, krc = {coef.krc:.4g} N/m^2, "
+                                       f"kte = {coef.kte:.4g} N/m, kre = {coef.kre:.4g} N/m"
+                                       + (f" ({coef.source})" if coef.source else "")),
+              ("radial depths (mm)", ", ".join(f"{c.radial_depth * 1e3:.3g}" for c in result.cuts)),
+              ("direction", result.cuts[0].direction),
+              ("max rpm", li["max_rpm"]), ("spindle power (W)", li["power_w"]),
+              ("lobes shown for radial depth (mm)", f"{result.cuts[best].radial_depth * 1e3:.3g}")]
+    inputs += [(f"time: {k} (s)", f"{v:.2f}") for k, v in result.timings.items()]
+    summary = None
+    if rec is not None and rec.rows:
+        r = rec.rows[0]
+        summary = (f"Best: {r['rpm']:.0f} rpm, axial depth {r['axial_depth'] * 1e3:.3g} mm, radial depth "
+                   f"{r['radial_depth'] * 1e3:.3g} mm, {r['mrr_cm3_min']:.3g} cm3/min ({r['reason']}).")
+    dyn_for_frf = result.measured if result.measured is not None else result.dynamics
+    frf_rpm = None
+    if hasattr(result.dynamics, "rpm"):
+        r = result.dynamics.rpm
+        frf_rpm = sorted({float(r[0]), float(r[len(r) // 2]), float(r[-1])})
+    return stability.report(
+        report_dir, recommendation=rec, lobes=result.lobes[best],
+        static_lobes=result.static_lobes[best] if result.static_lobes else None,
+        dynamics=dyn_for_frf, frf_rpm=frf_rpm, campbell=result.campbell,
+        bearing_stiffness=result.bearing_stiffness, schematic=result.schematic, inputs=inputs,
+        spec_text=spec.text, title=spec.title, summary=summary, pdf=pdf, max_rpm=li["max_rpm"],
+        progress=progress)

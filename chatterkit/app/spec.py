@@ -1,0 +1,529 @@
+"""The analysis specification: a TOML file describing spindle (or measured/modal dynamics),
+tool, workpiece material, operation, machine limits and analysis settings.
+
+:func:`load_spec` reads and validates a file; :func:`parse_spec` validates an already parsed
+dict; :data:`EXAMPLE_SPEC` is the commented example that ``chatterkit example-spec`` prints
+(and that the built-in example uses). Validation stops at the first problem with ONE message
+naming the file, the key (``[section] key``) and the value, and what is allowed: missing keys,
+wrong types, negative or zero values, unknown keys (typos) and unknown bearing or material
+names.
+
+Units are SI (m, N, W, N m, Pa, N/m^2) unless the key name says otherwise (``rpm``,
+``freq_hz``, ``_deg``).
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import spindle_dyn
+import tooling
+from chatterkit.errors import InputError
+from stability.cut import Cut
+from stability.recommend import MachineLimits
+
+#: Printed by ``chatterkit example-spec``; ``chatterkit report`` without a spec runs it.
+EXAMPLE_SPEC = """\
+# chatterkit analysis specification (TOML).
+# Units are SI (m, N, W, N m, N/m^2) unless the key says otherwise (rpm, freq_hz, _deg).
+# Run it with:   chatterkit report this-file.toml -o out/
+title = "Seed spindle (after Cao & Altintas 2004), 20 mm end mill, aluminium 7075-T6"
+
+[spindle]
+# model: "example" = the built-in spindle modelled on Cao & Altintas (2004): CAT40, 15 kW,
+#        15,000 rpm, two XCS71914E (front) and three XCS71911E (rear, on a sliding sleeve);
+#        "modal"   = tool-point modes given here (x and y lists below);
+#        "frf"     = a measured tool-point FRF file (csv, uff/unv or npz), fitted with modes.
+model = "example"
+preload = 900.0                 # N, spring preload on the rear sleeve
+front_bearing = "XCS71914E"     # bearing catalogue names
+rear_bearing = "XCS71911E"
+tool_stickout = 0.06            # m, tool length out of the holder (20 mm shrink-fit end mill)
+mounting = "flange"             # "flange": housing in the machine head; "free": soft supports
+# For model = "modal": modes as [freq_hz, damping ratio, stiffness N/m]
+# x = [[922.0, 0.011, 1.34005e6]]
+# y = [[922.0, 0.011, 1.34005e6]]
+# For model = "frf": files with the direct receptances (y is optional: symmetric if absent)
+# frf_x = "tap_xx.csv"
+# frf_y = "tap_yy.csv"
+# n_modes = 3
+
+[tool]
+diameter = 0.02                 # m
+flutes = 4
+helix_deg = 0.0                 # straight flutes: a helix makes the sd lobes (axial slices) ~20x slower
+# pitch_deg = [85.0, 95.0, 85.0, 95.0]   # variable pitch (deg, sums to 360)
+
+[material]
+# A workpiece material of the tooling library (tooling.material_library), here Al 7075-T6 with a
+# carbide end mill, dry: ktc = 767 N/mm^2, krc = 168.8 N/mm^2, kte = 27.7 N/mm, kre = 26.6 N/mm
+# (Chinese J. Mech. Eng. 34 (2021) 98, Table 5). Or give the coefficients yourself (they win):
+name = "al7075-t6"
+# ktc = 7.67e8                  # N/m^2   tangential cutting coefficient
+# krc = 1.688e8                 # N/m^2   radial cutting coefficient
+# kte = 2.77e4                  # N/m     tangential edge coefficient
+# kre = 2.66e4                  # N/m     radial edge coefficient
+
+[operation]
+radial_depth = [0.002, 0.005]   # m; one value or a list of widths to choose from
+direction = "down"              # "down" (climb) or "up" (conventional)
+feed_per_tooth = 0.0001         # m
+
+[limits]
+max_rpm = 15000.0               # rev/min
+power_w = 15000.0               # W, rated spindle power
+max_torque_nm = 60.0            # N m, constant-torque region of the motor
+spindle_efficiency = 0.9        # share of motor power reaching the cut
+max_cutting_speed = 25.0        # m/s at the cutter periphery (1500 m/min)
+max_chip_load = 0.0002          # m, largest feed per tooth
+axial_depth_max = 0.02          # m, flute length / fixture limit
+depth_safety_factor = 1.25      # stable limit / recommended depth
+
+[analysis]
+rpm_min = 3000.0                # rev/min, lobe speed range
+rpm_max = 15000.0
+n_rpm = 120                     # speeds of the lobe diagram
+n_spindle_speeds = 13           # speeds where the spindle model is solved (interpolated between)
+n_mode_pairs = 1                # dominant tool-tip mode pairs kept per speed (4 real modes each)
+freq_max_hz = 4000.0            # Hz, top of the FRF band
+n_freq = 1500
+method = "sd"                   # "sd", "fd" or "zoa"
+depth_max = 0.02                # m, deepest cut the lobe search looks at
+n_best = 5                      # recommendations to list
+simulate = true                 # time-domain check of the recommendations
+revolutions = 30                # of each time-domain check
+"""
+
+
+class SpecError(InputError):
+    """An invalid specification: names the file, the key and the value."""
+
+    def __init__(self, source, key, value, allowed):
+        self.source = str(source)
+        msg = f"{source}: {key} = {value!r} is not valid; {allowed}" if value is not _MISSING else \
+            f"{source}: {key} is missing; {allowed}"
+        super().__init__(key, None if value is _MISSING else value, allowed, message=msg)
+
+
+_MISSING = object()
+
+
+# ---------------------------------------------------------------------- schema
+@dataclass(frozen=True)
+class _Key:
+    kind: str                    # 'float', 'int', 'str', 'bool', 'floats', 'modes', 'float_or_floats'
+    default: object = _MISSING   # _MISSING: required
+    check: str = ""              # 'positive', 'non_negative', 'ge1', 'fraction', 'choice'
+    choices: tuple = ()
+    doc: str = ""
+
+
+_SCHEMA = {
+    "": {"title": _Key("str", "chatterkit stability report")},
+    "spindle": {
+        "model": _Key("str", "example", "choice", ("example", "modal", "frf")),
+        "preload": _Key("float", 900.0, "positive", doc="N"),
+        "front_bearing": _Key("str", "XCS71914E", "bearing"),
+        "rear_bearing": _Key("str", "XCS71911E", "bearing"),
+        "tool_stickout": _Key("float", 0.06, "positive", doc="m"),
+        "mounting": _Key("str", "flange", "choice", ("flange", "free")),
+        "x": _Key("modes", ()),
+        "y": _Key("modes", ()),
+        "frf_x": _Key("str", ""),
+        "frf_y": _Key("str", ""),
+        "n_modes": _Key("int", 2, "ge1"),
+    },
+    "tool": {
+        "diameter": _Key("float", _MISSING, "positive", doc="m"),
+        "flutes": _Key("int", _MISSING, "ge1"),
+        "helix_deg": _Key("float", 0.0, "non_negative"),
+        "pitch_deg": _Key("floats", ()),
+    },
+    "material": {
+        "name": _Key("str", ""),
+        "ktc": _Key("float", None, "positive"),
+        "krc": _Key("float", None, "non_negative"),
+        "kac": _Key("float", 0.0, "non_negative"),
+        "kte": _Key("float", 0.0, "non_negative"),
+        "kre": _Key("float", 0.0, "non_negative"),
+        "kae": _Key("float", 0.0, "non_negative"),
+    },
+    "operation": {
+        "radial_depth": _Key("float_or_floats", None, "positive"),
+        "radial_immersion": _Key("float_or_floats", None, "fraction"),
+        "direction": _Key("str", "down", "choice", ("down", "up")),
+        "feed_per_tooth": _Key("float", 1e-4, "positive"),
+    },
+    "limits": {
+        "max_rpm": _Key("float", _MISSING, "positive"),
+        "min_rpm": _Key("float", 0.0, "non_negative"),
+        "power_w": _Key("float", math.inf, "positive"),
+        "max_torque_nm": _Key("float", math.inf, "positive"),
+        "torque_curve": _Key("pairs", ()),
+        "spindle_efficiency": _Key("float", 0.9, "fraction"),
+        "max_cutting_speed": _Key("float", math.inf, "positive"),
+        "max_chip_load": _Key("float", math.inf, "positive"),
+        "axial_depth_min": _Key("float", 0.0, "non_negative"),
+        "axial_depth_max": _Key("float", math.inf, "positive"),
+        "radial_depth_min": _Key("float", 0.0, "non_negative"),
+        "radial_depth_max": _Key("float", math.inf, "positive"),
+        "depth_safety_factor": _Key("float", 1.25, "ge1"),
+    },
+    "analysis": {
+        "rpm_min": _Key("float", _MISSING, "positive"),
+        "rpm_max": _Key("float", _MISSING, "positive"),
+        "n_rpm": _Key("int", 200, "ge2"),
+        "n_spindle_speeds": _Key("int", 13, "ge2"),
+        "n_mode_pairs": _Key("int", 1, "ge1"),
+        "freq_max_hz": _Key("float", 4000.0, "positive"),
+        "n_freq": _Key("int", 1500, "ge2"),
+        "method": _Key("str", "sd", "choice", ("sd", "fd", "zoa")),
+        "depth_max": _Key("float", 0.02, "positive"),
+        "n_best": _Key("int", 5, "ge1"),
+        "simulate": _Key("bool", True),
+        "revolutions": _Key("int", 30, "ge1"),
+        "speed_tolerance": _Key("float", 0.01, "non_negative"),
+    },
+}
+_REQUIRED_SECTIONS = ("tool", "operation", "limits", "analysis")
+
+
+def _where(section, key):
+    return f"[{section}] {key}" if section else key
+
+
+def _check_value(source, section, key, spec: _Key, value):
+    where = _where(section, key)
+
+    def number(v, integer=False):
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            raise SpecError(source, where, v, "expected an integer" if integer else "expected a number")
+        if integer and not isinstance(v, int):
+            raise SpecError(source, where, v, "expected an integer")
+        if isinstance(v, float) and math.isnan(v):
+            raise SpecError(source, where, v, "expected a number, not nan")
+        c = spec.check
+        if c == "positive" and not v > 0:
+            raise SpecError(source, where, v, "must be > 0")
+        if c == "non_negative" and not v >= 0:
+            raise SpecError(source, where, v, "must be >= 0")
+        if c == "ge1" and not v >= 1:
+            raise SpecError(source, where, v, "must be >= 1")
+        if c == "ge2" and not v >= 2:
+            raise SpecError(source, where, v, "must be >= 2")
+        if c == "fraction" and not 0 < v <= 1:
+            raise SpecError(source, where, v, "must be in (0, 1]")
+        if not integer and math.isinf(v) and c not in ("positive",):
+            raise SpecError(source, where, v, "must be finite")
+        return int(v) if integer else float(v)
+
+    k = spec.kind
+    if k == "float":
+        return number(value)
+    if k == "int":
+        return number(value, integer=True)
+    if k == "bool":
+        if not isinstance(value, bool):
+            raise SpecError(source, where, value, "expected true or false")
+        return value
+    if k == "str":
+        if not isinstance(value, str):
+            raise SpecError(source, where, value, "expected a string")
+        if spec.check == "choice" and value not in spec.choices:
+            raise SpecError(source, where, value, "expected one of " + ", ".join(map(repr, spec.choices)))
+        return value
+    if k in ("floats", "float_or_floats"):
+        if k == "float_or_floats" and not isinstance(value, list):
+            return (number(value),)
+        if not isinstance(value, list):
+            raise SpecError(source, where, value, "expected a list of numbers")
+        if k == "float_or_floats" and not value:
+            raise SpecError(source, where, value, "expected a number or a non-empty list of numbers")
+        out = []
+        for i, v in enumerate(value):
+            out.append(_check_value(source, section, f"{key}[{i}]",
+                                    _Key("float", check=spec.check), v))
+        return tuple(out)
+    if k in ("modes", "pairs"):
+        width = 3 if k == "modes" else 2
+        what = "[freq_hz, damping ratio, stiffness N/m]" if k == "modes" else "[rpm, torque_nm]"
+        if not isinstance(value, list):
+            raise SpecError(source, where, value, f"expected a list of {what}")
+        out = []
+        for i, row in enumerate(value):
+            if not isinstance(row, list) or len(row) != width:
+                raise SpecError(source, f"{where}[{i}]", row, f"expected {what}")
+            checks = ("positive", "non_negative", "positive") if k == "modes" else ("non_negative", "positive")
+            vals = tuple(_check_value(source, section, f"{key}[{i}][{j}]", _Key("float", check=c), v)
+                         for j, (c, v) in enumerate(zip(checks, row)))
+            if k == "modes" and vals[1] >= 1.0:
+                raise SpecError(source, f"{where}[{i}][1]", row[1], "damping ratio must be in [0, 1)")
+            out.append(vals)
+        return tuple(out)
+    raise AssertionError(k)  # pragma: no cover
+
+
+@dataclass(frozen=True)
+class Spec:
+    """A validated analysis specification.
+
+    Attributes
+    ----------
+    source : str
+        The file name (or ``"<built-in example>"``).
+    text : str
+        The TOML text.
+    values : dict
+        ``{section: {key: value}}`` with defaults filled in ('' is the top level).
+    """
+
+    source: str
+    text: str
+    values: dict = field(default_factory=dict)
+
+    def __getitem__(self, section):
+        return self.values[section]
+
+    @property
+    def title(self) -> str:
+        """Report title."""
+        return self.values[""]["title"]
+
+    # ------------------------------------------------------------------ builders
+    def tool(self):
+        """The cutter as a :class:`tooling.EndMill`."""
+
+        t = self["tool"]
+        try:
+            return tooling.EndMill(diameter=t["diameter"], flutes=t["flutes"], helix_deg=t["helix_deg"],
+                                   pitch_deg=tuple(t["pitch_deg"]) or None)
+        except InputError as exc:
+            raise SpecError(self.source, _where("tool", exc.field), exc.value, exc.allowed) from None
+
+    def coefficients(self):
+        """Cutting-force coefficients: the material library entry or the given values."""
+
+        m = self["material"]
+        given = {k: m[k] for k in ("ktc", "krc", "kac", "kte", "kre", "kae")}
+        if m["ktc"] is not None:
+            if m["krc"] is None:
+                raise SpecError(self.source, "[material] krc", _MISSING, "give krc (N/m^2) with ktc")
+            return tooling.CuttingCoefficients(**given, source=m["name"] or "spec file")
+        return material_coefficients(m["name"], self.source)
+
+    def cuts(self):
+        """One :class:`stability.Cut` per radial depth of the operation."""
+
+        op = self["operation"]
+        tool, coef = self.tool(), self.coefficients()
+        out = []
+        if op["radial_depth"] is not None:
+            for i, ae in enumerate(op["radial_depth"]):
+                if ae > tool.diameter:
+                    raise SpecError(self.source, f"[operation] radial_depth[{i}]" if len(op["radial_depth"]) > 1
+                                    else "[operation] radial_depth", ae,
+                                    f"must be <= the tool diameter {tool.diameter:g} m")
+                out.append(Cut(tool=tool, coefficients=coef, radial_depth=ae, direction=op["direction"]))
+        else:
+            for ri in op["radial_immersion"]:
+                out.append(Cut(tool=tool, coefficients=coef, radial_immersion=ri, direction=op["direction"]))
+        return out
+
+    def limits(self):
+        """The machine limits as a :class:`stability.recommend.MachineLimits`."""
+
+        li = self["limits"]
+        try:
+            return MachineLimits(
+                max_rpm=li["max_rpm"], min_rpm=li["min_rpm"], power_w=li["power_w"],
+                max_torque_nm=li["max_torque_nm"], torque_curve=li["torque_curve"] or None,
+                spindle_efficiency=li["spindle_efficiency"], max_cutting_speed=li["max_cutting_speed"],
+                max_chip_load=li["max_chip_load"],
+                axial_depth_range=(li["axial_depth_min"], li["axial_depth_max"]),
+                radial_depth_range=(li["radial_depth_min"], li["radial_depth_max"]),
+                depth_safety_factor=li["depth_safety_factor"])
+        except InputError as exc:
+            raise SpecError(self.source, _where("limits", exc.field), exc.value, exc.allowed) from None
+
+    def rpm_grid(self):
+        """Lobe speeds (rev/min)."""
+        import numpy as np
+
+        a = self["analysis"]
+        return np.linspace(a["rpm_min"], a["rpm_max"], a["n_rpm"])
+
+    def freq_grid(self):
+        """FRF frequencies (Hz), from 0 to ``freq_max_hz``."""
+        import numpy as np
+
+        a = self["analysis"]
+        return np.linspace(0.0, a["freq_max_hz"], a["n_freq"])
+
+
+def material_coefficients(name: str, source: str = "<spec>"):
+    """Cutting coefficients of a named workpiece material from the ``tooling`` library.
+
+    Parameters
+    ----------
+    name : str
+        Library name (case and separators ignored: ``"Al 7075"`` = ``"aluminium_7075"``).
+    source : str
+        File name for the error message.
+
+    Returns
+    -------
+    tooling.CuttingCoefficients
+    """
+
+    library = _material_library(tooling)
+    if not name:
+        raise SpecError(source, "[material] name", _MISSING,
+                        "give a material name (" + ", ".join(sorted(library)) + ") or ktc and krc")
+    norm = _norm(name)
+    for key, coef in library.items():
+        if _norm(key) == norm:
+            return coef
+    raise SpecError(source, "[material] name", name, "unknown material; known: " + ", ".join(sorted(library)))
+
+
+def _norm(s: str) -> str:
+    s = s.lower().replace("aluminum", "aluminium")
+    return "".join(ch for ch in s if ch.isalnum())
+
+
+def _material_library(tooling) -> dict:
+    """{key: CuttingCoefficients} from ``tooling.material_library``."""
+    return {k: m.coefficients for k, m in getattr(tooling, "material_library", {}).items()}
+
+
+def _bearing_names():
+
+    cat = getattr(spindle_dyn, "bearing_catalog", None)
+    return None if cat is None else sorted(cat)
+
+
+def parse_spec(data: dict, source: str = "<spec>", text: str = "") -> Spec:
+    """Validate a parsed specification (a dict as from ``tomllib``).
+
+    Parameters
+    ----------
+    data : dict
+        Sections and keys.
+    source : str
+        File name used in error messages.
+    text : str
+        Original text (kept for the report).
+
+    Returns
+    -------
+    Spec
+
+    Raises
+    ------
+    SpecError
+        At the first invalid entry, naming file, key and value.
+    """
+    if not isinstance(data, dict):
+        raise SpecError(source, "(top level)", type(data).__name__, "expected a TOML table")
+    values = {}
+    top = {k: v for k, v in data.items() if not isinstance(v, dict)}
+    for name in data:
+        if isinstance(data[name], dict) and name not in _SCHEMA:
+            raise SpecError(source, f"[{name}]", "(section)",
+                            "unknown section; known: " + ", ".join(f"[{s}]" for s in _SCHEMA if s))
+    for section, keys in _SCHEMA.items():
+        given = top if section == "" else data.get(section)
+        if given is None:
+            if section in _REQUIRED_SECTIONS:
+                raise SpecError(source, f"[{section}]", _MISSING, "the section is required")
+            given = {}
+        if section and not isinstance(given, dict):
+            raise SpecError(source, f"[{section}]", given, "expected a table")
+        for key in given:
+            if key not in keys:
+                raise SpecError(source, _where(section, key), given[key],
+                                "unknown key; known keys: " + ", ".join(keys))
+        out = {}
+        for key, ks in keys.items():
+            if key in given:
+                out[key] = _check_value(source, section, key, ks, given[key])
+            elif ks.default is _MISSING:
+                raise SpecError(source, _where(section, key), _MISSING, "the key is required")
+            else:
+                out[key] = ks.default
+        values[section] = out
+    # cross-checks
+    sp, op, an, li = values["spindle"], values["operation"], values["analysis"], values["limits"]
+    if (op["radial_depth"] is None) == (op["radial_immersion"] is None):
+        raise SpecError(source, "[operation] radial_depth", op["radial_depth"],
+                        "give exactly one of radial_depth (m) and radial_immersion")
+    if an["rpm_min"] >= an["rpm_max"]:
+        raise SpecError(source, "[analysis] rpm_min", an["rpm_min"], f"must be < rpm_max = {an['rpm_max']:g}")
+    if li["min_rpm"] >= li["max_rpm"]:
+        raise SpecError(source, "[limits] min_rpm", li["min_rpm"], f"must be < max_rpm = {li['max_rpm']:g}")
+    if sp["model"] == "modal" and not (sp["x"] or sp["y"]):
+        raise SpecError(source, "[spindle] x", _MISSING, "model = 'modal' needs modes in x and/or y")
+    if sp["model"] == "frf" and not sp["frf_x"]:
+        raise SpecError(source, "[spindle] frf_x", _MISSING, "model = 'frf' needs the FRF file frf_x")
+    if sp["model"] == "frf":
+        base = Path(source).parent if source and not source.startswith("<") else Path(".")
+        for key in ("frf_x", "frf_y"):
+            if sp[key]:
+                p = Path(sp[key])
+                p = p if p.is_absolute() else base / p
+                if not p.is_file():
+                    raise SpecError(source, f"[spindle] {key}", sp[key], f"file not found ({p})")
+                sp[key] = str(p)
+    if sp["model"] == "example":
+        names = _bearing_names()
+        if names is not None:
+            for key in ("front_bearing", "rear_bearing"):
+                if sp[key] not in names:
+                    raise SpecError(source, f"[spindle] {key}", sp[key],
+                                    "unknown bearing name; catalogue: " + ", ".join(names))
+    mat = values["material"]
+    if mat["ktc"] is None and not mat["name"]:
+        raise SpecError(source, "[material] name", _MISSING, "give a material name or ktc and krc")
+    if mat["ktc"] is None and mat["name"]:
+        library = _material_library(__import__("tooling"))
+        if library and not any(_norm(k) == _norm(mat["name"]) for k in library):
+            raise SpecError(source, "[material] name", mat["name"],
+                            "unknown material; known: " + ", ".join(sorted(library)))
+    return Spec(source=source, text=text, values=values)
+
+
+def load_spec(path=None) -> Spec:
+    """Read and validate a TOML specification; ``None`` gives the built-in example.
+
+    Parameters
+    ----------
+    path : str or os.PathLike, optional
+        The TOML file.
+
+    Returns
+    -------
+    Spec
+
+    Raises
+    ------
+    SpecError
+        For a file that cannot be read, invalid TOML (with its line and column) or invalid
+        content.
+    """
+    if path is None:
+        return parse_spec(tomllib.loads(EXAMPLE_SPEC), "<built-in example>", EXAMPLE_SPEC)
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise SpecError(str(p), "(file)", str(p), f"cannot be read ({exc.strerror or exc})") from None
+    except UnicodeDecodeError:
+        raise SpecError(str(p), "(file)", str(p), "is not UTF-8 text") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise SpecError(str(p), "(syntax)", str(exc), "fix the TOML syntax") from None
+    return parse_spec(data, str(p), text)

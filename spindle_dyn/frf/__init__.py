@@ -1,0 +1,18 @@
+"""Frequency response functions and modal models: the dynamics types, files, fitting, coupling.
+
+Modules: ``types`` (:class:`FRF`, :class:`FRFMatrix`), ``modal_model`` (:class:`ModalModel`),
+``speed_dependent`` (:class:`SpeedDependentFRF`), ``io`` (CSV, UFF 58, npz files),
+``modal_fit`` (modes from a measured FRF), ``rcsa`` (receptance coupling of holders and tools to
+a spindle); figures in ``plot``. Imports the base layer, ``tooling`` and ``spindle_dyn.rotor``
+(the beam element for the holder and tool models).
+"""
+
+from spindle_dyn.frf.types import COMPONENTS, FORMS, FRF, FRFMatrix
+from spindle_dyn.frf.modal_model import ModalModel
+from spindle_dyn.frf.speed_dependent import SpeedDependentFRF
+from spindle_dyn.frf.io import FRFFileError, read_frf, write_frf
+from spindle_dyn.frf.modal_fit import FitResult, FittedModalModel, fit_modal, peak_pick
+
+__all__ = ["FRF", "FRFMatrix", "FORMS", "COMPONENTS", "ModalModel", "SpeedDependentFRF",
+           "FRFFileError", "read_frf", "write_frf", "FitResult", "FittedModalModel", "fit_modal",
+           "peak_pick"]

@@ -1,0 +1,207 @@
+"""Modal models of the tool point: the dynamics type shared by fitting, the spindle model and
+the stability methods.
+
+A model holds ``n`` real modes. Mode r has natural frequency f_r (Hz), viscous damping ratio
+zeta_r, modal stiffness k_r (N/m) and a shape vector phi_r = (phi_rx, phi_ry) at the tool point
+(dimensionless). The receptance between directions a, b in {x, y} is::
+
+    H_ab(omega) = sum_r phi_ra phi_rb / (k_r (1 - (omega/omega_r)^2 + 2 i zeta_r omega/omega_r))
+
+An uncoupled mode in x has phi = (1, 0) and k_r equal to its physical stiffness, so
+``ModalModel.uncoupled(x=[(922.0, 0.011, 1.34005e6)])`` is the single-degree-of-freedom oscillator
+of Insperger & Stepan (2004) with m = k / omega_n^2 = 0.03993 kg.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from chatterkit import validation as val
+from chatterkit.errors import InputError
+from spindle_dyn.frf.types import FRFMatrix
+
+_DIRECTIONS = ("x", "y")
+
+
+@dataclass(frozen=True)
+class ModalModel:
+    """Real modes of a tool point in the x (feed) and y (normal) directions.
+
+    Parameters
+    ----------
+    freq_hz : array_like, shape (n,)
+        Undamped natural frequencies (Hz), > 0.
+    damping_ratio : array_like, shape (n,)
+        Viscous damping ratios (dimensionless), in [0, 1).
+    stiffness : array_like, shape (n,)
+        Modal stiffnesses k_r (N/m), > 0, for the shape normalisation of ``shapes``.
+    shapes : array_like, shape (n, 2), optional
+        Mode-shape components (phi_x, phi_y) at the tool point; default all modes in x,
+        i.e. ``[[1, 0]] * n``.
+    label : str, optional
+        Free text (for example the spindle speed it was computed at).
+
+    Examples
+    --------
+    >>> m = ModalModel.uncoupled(x=[(922.0, 0.011, 1.34005e6)])
+    >>> round(float(m.mass[0]), 5)
+    0.03993
+    """
+
+    freq_hz: np.ndarray
+    damping_ratio: np.ndarray
+    stiffness: np.ndarray
+    shapes: np.ndarray | None = None
+    label: str = ""
+
+    def __post_init__(self):
+        f = val.finite_array("freq_hz", self.freq_hz, ndim=1, positive=True)
+        n = f.size
+        if n == 0:
+            raise InputError("freq_hz", "empty", "at least one mode")
+        z = val.finite_array("damping_ratio", self.damping_ratio, ndim=1, non_negative=True)
+        k = val.finite_array("stiffness", self.stiffness, ndim=1, positive=True)
+        if z.size != n:
+            raise InputError("damping_ratio", f"{z.size} values", f"{n} values (one per mode)")
+        if k.size != n:
+            raise InputError("stiffness", f"{k.size} values", f"{n} values (one per mode)")
+        if np.any(z >= 1.0):
+            raise InputError("damping_ratio", float(z.max()), "[0, 1) (underdamped modes)")
+        if self.shapes is None:
+            s = np.zeros((n, 2))
+            s[:, 0] = 1.0
+        else:
+            s = val.finite_array("shapes", self.shapes)
+            if s.ndim == 1 and n == 1 and s.size == 2:
+                s = s.reshape(1, 2)
+            if s.shape != (n, 2):
+                raise InputError("shapes", f"array of shape {s.shape}", f"shape ({n}, 2)")
+            if np.any(np.all(s == 0.0, axis=1)):
+                raise InputError("shapes", "a zero row", "a non-zero (phi_x, phi_y) for every mode")
+        for name, arr in (("freq_hz", f), ("damping_ratio", z), ("stiffness", k), ("shapes", s)):
+            arr = np.array(arr, dtype=float)
+            arr.setflags(write=False)
+            object.__setattr__(self, name, arr)
+
+    # ------------------------------------------------------------------ constructors
+    @classmethod
+    def uncoupled(cls, x=(), y=(), label: str = "") -> "ModalModel":
+        """Modes that each act in one direction only.
+
+        Parameters
+        ----------
+        x, y : sequence of (freq_hz, damping_ratio, stiffness)
+            Modes in the x (feed) and y directions: natural frequency (Hz), damping ratio
+            and physical stiffness (N/m).
+        label : str, optional
+            Free text.
+        """
+        rows, shapes = [], []
+        for direction, modes in (("x", x), ("y", y)):
+            for i, mode in enumerate(modes):
+                if len(mode) != 3:
+                    raise InputError(f"{direction}[{i}]", mode, "(freq_hz, damping_ratio, stiffness N/m)")
+                rows.append(mode)
+                shapes.append((1.0, 0.0) if direction == "x" else (0.0, 1.0))
+        if not rows:
+            raise InputError("x, y", "no modes", "at least one mode in x or y")
+        rows = np.asarray(rows, dtype=float)
+        return cls(rows[:, 0], rows[:, 1], rows[:, 2], np.asarray(shapes), label=label)
+
+    @classmethod
+    def from_mass(cls, freq_hz, damping_ratio, mass, shapes=None, label: str = "") -> "ModalModel":
+        """Build from modal masses (kg) instead of stiffnesses: k_r = m_r (2 pi f_r)^2."""
+        f = val.finite_array("freq_hz", freq_hz, ndim=1, positive=True)
+        m = val.finite_array("mass", mass, ndim=1, positive=True)
+        if m.size != f.size:
+            raise InputError("mass", f"{m.size} values", f"{f.size} values (one per mode)")
+        return cls(f, damping_ratio, m * (2.0 * np.pi * f) ** 2, shapes, label=label)
+
+    @classmethod
+    def combine(cls, *models: "ModalModel", label: str = "") -> "ModalModel":
+        """Concatenate the modes of several models (for example an x fit and a y fit)."""
+        if not models:
+            raise InputError("models", "none", "at least one ModalModel")
+        return cls(np.concatenate([m.freq_hz for m in models]),
+                   np.concatenate([m.damping_ratio for m in models]),
+                   np.concatenate([m.stiffness for m in models]),
+                   np.concatenate([m.shapes for m in models]), label=label)
+
+    # ------------------------------------------------------------------ properties
+    @property
+    def n_modes(self) -> int:
+        """Number of modes."""
+        return int(self.freq_hz.size)
+
+    @property
+    def omega(self) -> np.ndarray:
+        """Natural circular frequencies (rad/s)."""
+        return 2.0 * np.pi * self.freq_hz
+
+    @property
+    def mass(self) -> np.ndarray:
+        """Modal masses m_r = k_r / omega_r^2 (kg)."""
+        return self.stiffness / self.omega ** 2
+
+    @property
+    def damping(self) -> np.ndarray:
+        """Modal viscous damping c_r = 2 zeta_r sqrt(k_r m_r) (N s/m)."""
+        return 2.0 * self.damping_ratio * np.sqrt(self.stiffness * self.mass)
+
+    def in_direction(self, direction: str) -> "ModalModel":
+        """Copy with every mode acting along ``direction`` ('x' or 'y') only (unit shape)."""
+        if direction not in _DIRECTIONS:
+            raise InputError("direction", direction, "'x' or 'y'")
+        s = np.zeros((self.n_modes, 2))
+        s[:, _DIRECTIONS.index(direction)] = 1.0
+        return ModalModel(self.freq_hz, self.damping_ratio, self.stiffness, s, label=self.label)
+
+    def matrices(self):
+        """Second-order modal matrices for time-domain and discretization methods.
+
+        Returns
+        -------
+        M, C, K : ndarray, shape (n, n)
+            Diagonal modal mass (kg), damping (N s/m) and stiffness (N/m).
+        Phi : ndarray, shape (2, n)
+            Maps modal coordinates q to tool displacements (x, y) = Phi q; modal forces are
+            Phi.T @ (Fx, Fy).
+        """
+        return (np.diag(self.mass), np.diag(self.damping), np.diag(self.stiffness),
+                self.shapes.T.copy())
+
+    # ------------------------------------------------------------------ response
+    def receptance(self, freq_hz) -> np.ndarray:
+        """Receptance matrix at the tool point.
+
+        Parameters
+        ----------
+        freq_hz : array_like
+            Frequencies (Hz), finite and >= 0.
+
+        Returns
+        -------
+        ndarray, complex, shape (n_freq, 2, 2)
+            H[:, a, b] with a, b = 0 for x and 1 for y (m/N).
+        """
+        f = val.finite_array("freq_hz", freq_hz, ndim=1, non_negative=True)
+        r = f[:, None] / self.freq_hz[None, :]
+        den = self.stiffness[None, :] * (1.0 - r ** 2 + 2j * self.damping_ratio[None, :] * r)
+        w = 1.0 / den                                              # (n_f, n)
+        return np.einsum("fr,ra,rb->fab", w, self.shapes, self.shapes)
+
+    def frf(self, freq_hz):
+        """Receptance as an :class:`spindle_dyn.frf.types.FRFMatrix` (m/N)."""
+
+        f = val.finite_array("freq_hz", freq_hz, ndim=1, non_negative=True)
+        return FRFMatrix.from_array(f, self.receptance(f))
+
+    def to_frame(self):
+        """Modes as a pandas DataFrame: freq_hz, damping_ratio, stiffness, mass, phi_x, phi_y."""
+        import pandas as pd
+
+        return pd.DataFrame({"freq_hz": self.freq_hz, "damping_ratio": self.damping_ratio,
+                             "stiffness": self.stiffness, "mass": self.mass,
+                             "phi_x": self.shapes[:, 0], "phi_y": self.shapes[:, 1]})

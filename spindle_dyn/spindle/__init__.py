@@ -1,0 +1,21 @@
+"""The spindle-bearing model after Cao & Altintas (2004): description, FE model, statics, sweeps.
+
+Modules, in the order they build on each other: ``description`` (the :class:`Spindle` and its
+parts: bearing groups, sleeve, preload, mounting, switches), ``model`` (the finite-element model
+of shaft, housing, holder and tool), ``statics`` (Newton-Raphson equilibrium with the nonlinear
+bearings), ``operating_point`` (the linearised spindle at one speed, preload and load: bearings,
+modes, FRFs), ``sweeps`` (operating points, speed-dependent FRFs, Campbell and stiffness maps over
+speed and preload), ``time_history`` (nonlinear impact response), ``examples`` (the seed-like
+spindle); figures in ``plot``. Imports everything below it in ``spindle_dyn``.
+"""
+
+from spindle_dyn.spindle.description import (SEED_DAMPING, FlangeMount, MountedSet, RigidPreload,
+                                             Sleeve, SoftSupports, Spindle, SpringPreload, Switches,
+                                             damping_for_mode)
+from spindle_dyn.spindle.operating_point import LinearSpindle, OperatingPoint
+from spindle_dyn.spindle.time_history import ImpactForce, TimeHistory, time_history
+from spindle_dyn.spindle import examples
+
+__all__ = ["Spindle", "MountedSet", "Sleeve", "SpringPreload", "RigidPreload", "SoftSupports",
+           "FlangeMount", "Switches", "SEED_DAMPING", "damping_for_mode", "OperatingPoint",
+           "LinearSpindle", "ImpactForce", "TimeHistory", "time_history", "examples"]

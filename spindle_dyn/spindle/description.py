@@ -1,0 +1,680 @@
+"""The coupled spindle-bearing assembly (Cao & Altintas 2004): description and analyses.
+
+A :class:`Spindle` is a frozen description: the shaft and the housing (each a stack of hollow
+circular sections), bearing sets that join shaft nodes (inner rings) to housing or sleeve nodes
+(outer rings), rigid disks on the shaft (pulley, drawbar parts), the preload mechanism (the
+rear outer rings on a sleeve that slides axially in the housing, loaded by a spring or a
+hydraulic piston; or a rigid, position preload), the mounting of the housing (free-free on soft
+supports as in the seed's tap test, or springs at a flange) and the tool holder + tool at the
+nose (:class:`tooling.ToolAssembly`).
+
+Spindle coordinates
+-------------------
+``x`` (m) runs along the spindle axis from the **spindle nose** (the gauge line of the taper,
+``x = 0``) into the spindle, towards the rear. The holder and tool stick out at negative ``x``:
+the tool tip is at ``x = -tool.tip_x``. ``y`` and ``z`` are radial. Named points: ``"nose"``
+(shaft at ``x = 0``), ``"tool_tip"`` (when a tool is fitted), ``"housing_nose"`` (housing at
+its front face) plus any in ``Spindle.points``.
+
+Bearing direction
+-----------------
+A bearing set with ``direction=+1`` carries thrust that pushes the shaft towards ``+x`` (into
+the spindle, the direction of the axial cutting force on a drill or end mill): its inner ring is
+loaded when it moves towards ``+x`` relative to its outer ring. ``direction=-1`` is the
+opposite mounting (the rear set of the seed's spindle).
+
+Analyses (:meth:`Spindle.operating_point`, :meth:`Spindle.speed_frf`,
+:meth:`Spindle.campbell`, :meth:`Spindle.stiffness_map`, :meth:`Spindle.time_history`) live in
+:mod:`spindle_dyn.spindle.sweeps`.
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from chatterkit import validation as val
+from chatterkit.errors import ChatterkitWarning, InputError
+from spindle_dyn.rotor.material import STEEL
+from tooling import TAPERS
+
+__all__ = ["Spindle", "MountedSet", "Sleeve", "SpringPreload", "RigidPreload", "SoftSupports",
+           "FlangeMount", "Switches", "SEED_DAMPING"]
+
+#: The seed's modal damping ratios (Cao & Altintas 2004, text after Fig. 12, identified from
+#: tap tests): 6 % for mode 1, 1.5 % for mode 4, 3 % for the others.
+SEED_DAMPING = {1: 0.06, 4: 0.015, "other": 0.03}
+
+
+def _sections(field_name, sections):
+    """Validate a stack of (length, d_out, d_in) sections (m); return a tuple of float tuples."""
+    if sections is None:
+        raise InputError(field_name, None, "a sequence of (length, d_out, d_in) sections in m")
+    out = []
+    try:
+        items = list(sections)
+    except TypeError:
+        raise InputError(field_name, sections, "a sequence of (length, d_out, d_in) sections in m") from None
+    if not items:
+        raise InputError(field_name, "empty", "at least one (length, d_out, d_in) section")
+    for i, s in enumerate(items):
+        try:
+            parts = tuple(s)
+        except TypeError:
+            raise InputError(f"{field_name}[{i}]", s, "(length, d_out, d_in) in m") from None
+        if len(parts) not in (2, 3):
+            raise InputError(f"{field_name}[{i}]", s, "(length, d_out, d_in) in m")
+        length = val.positive(f"{field_name}[{i}].length", parts[0])
+        d_out = val.positive(f"{field_name}[{i}].d_out", parts[1])
+        d_in = val.non_negative(f"{field_name}[{i}].d_in", parts[2] if len(parts) == 3 else 0.0)
+        if d_in >= d_out:
+            raise InputError(f"{field_name}[{i}].d_in", d_in, f"[0, d_out = {d_out}) m")
+        out.append((length, d_out, d_in))
+    return tuple(out)
+
+
+def _material(field_name, material):
+    if material is None or not all(hasattr(material, a) for a in ("E", "nu", "rho")):
+        raise InputError(field_name, material, "a material with E (Pa), nu and rho (kg/m^3)")
+    return material
+
+
+def _default_material():
+
+    return STEEL
+
+
+# ---------------------------------------------------------------------------- components
+@dataclass(frozen=True)
+class MountedSet:
+    """Angular-contact bearings of one type mounted side by side (tandem).
+
+    Parameters
+    ----------
+    bearing : spindle_dyn.AngularContactBearing
+        The bearing (for example ``sd.bearing_catalog["XCS71914E"]``).
+    positions : sequence of float
+        Axial position of each bearing centre (m, spindle coordinates), one per bearing,
+        strictly increasing.
+    direction : {+1, -1}
+        +1: the set carries thrust pushing the shaft towards +x (see the module docstring);
+        -1: mounted the opposite way.
+    outer : {'housing', 'sleeve'}
+        The beam the outer rings sit in.
+    width : float, optional
+        Bearing width (m); default the bearing's ``width`` attribute. Used to check that
+        bearings do not overlap.
+    name : str, optional
+        Label; rows of result tables are named ``name-1``, ``name-2``, ...
+    """
+
+    bearing: object
+    positions: tuple
+    direction: int = 1
+    outer: str = "housing"
+    width: float | None = None
+    name: str = "bearings"
+
+    def __post_init__(self):
+        if not hasattr(self.bearing, "state"):
+            raise InputError("bearing", type(self.bearing).__name__,
+                             "an AngularContactBearing (with a .state method)")
+        pos = val.finite_array("positions", self.positions, ndim=1, increasing=True)
+        if pos.size == 0:
+            raise InputError("positions", "empty", "at least one bearing position (m)")
+        object.__setattr__(self, "positions", tuple(float(p) for p in pos))
+        if self.direction not in (1, -1):
+            raise InputError("direction", self.direction, "+1 or -1")
+        if self.outer not in ("housing", "sleeve"):
+            raise InputError("outer", self.outer, "'housing' or 'sleeve'")
+        w = self.width if self.width is not None else getattr(self.bearing, "width", None)
+        if w is None:
+            raise InputError("width", None, "the bearing width (m), > 0")
+        object.__setattr__(self, "width", val.positive("width", w))
+        if not isinstance(self.name, str) or not self.name:
+            raise InputError("name", self.name, "a non-empty string")
+
+    @property
+    def n_bearings(self) -> int:
+        """Number of bearings in the set."""
+        return len(self.positions)
+
+    @property
+    def labels(self) -> tuple:
+        """Row labels ``name-1``, ``name-2``, ..."""
+        return tuple(f"{self.name}-{i + 1}" for i in range(self.n_bearings))
+
+
+@dataclass(frozen=True)
+class Sleeve:
+    """The sliding sleeve that carries the rear outer rings (seed Fig. 2, nodes A3-A5).
+
+    Parameters
+    ----------
+    x_start : float
+        Front end of the sleeve (m, spindle coordinates).
+    sections : sequence of (length, d_out, d_in)
+        Sleeve sections from ``x_start`` towards the rear (m).
+    links : sequence of float
+        Positions (m) where the sleeve is guided radially in the housing (at least two, so
+        that it cannot tilt freely). Axially it is free: only the preload mechanism holds it.
+    radial_stiffness : float
+        Radial stiffness of each guide (N/m), > 0 (a sliding fit with a thin oil film or a
+        ball bushing: about 1e8-1e9 N/m).
+    material : Material, optional
+        Default steel.
+    """
+
+    x_start: float
+    sections: tuple
+    links: tuple
+    radial_stiffness: float = 5e8
+    material: object = None
+
+    def __post_init__(self):
+        object.__setattr__(self, "x_start", val.finite("x_start", self.x_start))
+        object.__setattr__(self, "sections", _sections("sleeve.sections", self.sections))
+        links = val.finite_array("links", self.links, ndim=1, increasing=True)
+        if links.size < 2:
+            raise InputError("links", tuple(links), "at least two guide positions (m)")
+        lo, hi = self.x_start, self.x_end
+        if np.any(links < lo - 1e-12) or np.any(links > hi + 1e-12):
+            raise InputError("links", tuple(links), f"positions on the sleeve, [{lo}, {hi}] m")
+        object.__setattr__(self, "links", tuple(float(v) for v in links))
+        object.__setattr__(self, "radial_stiffness", val.positive("radial_stiffness",
+                                                                  self.radial_stiffness))
+        mat = self.material if self.material is not None else _default_material()
+        object.__setattr__(self, "material", _material("sleeve.material", mat))
+
+    @property
+    def x_end(self) -> float:
+        """Rear end of the sleeve (m)."""
+        return self.x_start + sum(s[0] for s in self.sections)
+
+
+@dataclass(frozen=True)
+class SpringPreload:
+    """Constant-force (spring or hydraulic) preload on the sliding sleeve.
+
+    The preload force pushes the sleeve (and with it the outer rings of the sets mounted in
+    it) towards +x and reacts on the housing; it passes through the rear bearings, the
+    shaft and the front bearings back into the housing, so the assembly is self-balanced
+    axially (seed sec. 2).
+
+    Parameters
+    ----------
+    stiffness : float
+        Axial rate of the preload spring (N/m), >= 0; 0 (default) is a hydraulic piston or
+        a very soft spring pack (constant force). With a rate k the force is
+        ``preload - k * (u_sleeve - u_housing)``, the sleeve displacement measured from the
+        state where the bearings just touch.
+    """
+
+    stiffness: float = 0.0
+
+    def __post_init__(self):
+        object.__setattr__(self, "stiffness", val.non_negative("stiffness", self.stiffness))
+
+
+@dataclass(frozen=True)
+class RigidPreload:
+    """Rigid (position) preload: the sleeve is locked axially to the housing.
+
+    The axial offset is set so that the preload equals the requested value at standstill with
+    no external load (as when a spacer is ground to give that preload); at speed the
+    preload then follows from the bearings (it rises, Harris ch. on high speed).
+
+    Parameters
+    ----------
+    lock_stiffness : float
+        Axial stiffness of the lock (N/m), > 0; large compared with the bearings (default
+        2e10 N/m, rigid for practical purposes).
+    """
+
+    lock_stiffness: float = 2e10
+
+    def __post_init__(self):
+        object.__setattr__(self, "lock_stiffness", val.positive("lock_stiffness",
+                                                                self.lock_stiffness))
+
+
+@dataclass(frozen=True)
+class SoftSupports:
+    """Free-free housing on soft supports (elastic strings in the seed's tap test, Fig. 8).
+
+    Parameters
+    ----------
+    positions : sequence of float
+        Housing positions of the supports (m); default the two housing ends.
+    radial_stiffness, axial_stiffness : float
+        Stiffness of each support (N/m), > 0; small enough that the rigid-body modes of the
+        spindle on them are far below its elastic modes (default 2e4 and 2e4 N/m: a few Hz
+        for a 50 kg spindle).
+    """
+
+    positions: tuple | None = None
+    radial_stiffness: float = 2e4
+    axial_stiffness: float = 2e4
+
+    def __post_init__(self):
+        if self.positions is not None:
+            object.__setattr__(self, "positions", tuple(
+                float(v) for v in val.finite_array("positions", self.positions, ndim=1)))
+        object.__setattr__(self, "radial_stiffness", val.positive("radial_stiffness",
+                                                                  self.radial_stiffness))
+        object.__setattr__(self, "axial_stiffness", val.positive("axial_stiffness",
+                                                                 self.axial_stiffness))
+
+
+@dataclass(frozen=True)
+class FlangeMount:
+    """Housing fixed to the machine (the spindle head) by springs at its flange.
+
+    Parameters
+    ----------
+    positions : sequence of float
+        Housing positions (m) of the mounting springs (a flange and, if any, a rear clamp).
+    radial_stiffness : float
+        Radial stiffness of each spring (N/m), > 0.
+    axial_stiffness : float
+        Axial stiffness of each spring (N/m), > 0.
+    tilt_stiffness : float
+        Tilt stiffness of each spring (N m/rad), >= 0.
+    """
+
+    positions: tuple = (0.0,)
+    radial_stiffness: float = 1e9
+    axial_stiffness: float = 1e9
+    tilt_stiffness: float = 1e7
+
+    def __post_init__(self):
+        pos = val.finite_array("positions", self.positions, ndim=1)
+        if pos.size == 0:
+            raise InputError("positions", "empty", "at least one mounting position (m)")
+        object.__setattr__(self, "positions", tuple(float(v) for v in pos))
+        object.__setattr__(self, "radial_stiffness", val.positive("radial_stiffness",
+                                                                  self.radial_stiffness))
+        object.__setattr__(self, "axial_stiffness", val.positive("axial_stiffness",
+                                                                 self.axial_stiffness))
+        object.__setattr__(self, "tilt_stiffness", val.non_negative("tilt_stiffness",
+                                                                    self.tilt_stiffness))
+
+
+@dataclass(frozen=True)
+class Switches:
+    """Which speed effects the model includes (the seed's Figs. 15-17 separate them).
+
+    Parameters
+    ----------
+    shaft_gyroscopic : bool
+        Gyroscopic matrix of the shaft, tool and disks (Omega G).
+    shaft_centrifugal : bool
+        The seed's spin-softening term -Omega^2 M_C of the rotating beams (MODEL.md sec. 2).
+    bearing_gyroscopic : bool
+        Ball gyroscopic moments in the bearings.
+    bearing_centrifugal : bool
+        Ball centrifugal forces in the bearings.
+    bearing_speed : bool
+        False evaluates the bearings at standstill whatever the speed (the seed's Fig. 16:
+        "constant bearing stiffness at preload 900 N").
+    """
+
+    shaft_gyroscopic: bool = True
+    shaft_centrifugal: bool = True
+    bearing_gyroscopic: bool = True
+    bearing_centrifugal: bool = True
+    bearing_speed: bool = True
+
+    def __post_init__(self):
+        for name in ("shaft_gyroscopic", "shaft_centrifugal", "bearing_gyroscopic",
+                     "bearing_centrifugal", "bearing_speed"):
+            v = getattr(self, name)
+            if not isinstance(v, (bool, np.bool_)):
+                raise InputError(name, v, "True or False")
+
+
+# ---------------------------------------------------------------------------- the spindle
+@dataclass(frozen=True)
+class Spindle:
+    """A spindle-bearing system (shaft, housing, bearings, preload, tool).
+
+    Parameters
+    ----------
+    shaft : sequence of (length, d_out, d_in)
+        Shaft sections from the nose (x = 0) to the rear (m). ``d_in`` is the drawbar bore;
+        over the first ``taper_length`` of the interface the bore is cut to the taper (or
+        filled by the holder's taper shank when a tool is fitted).
+    housing : sequence of (length, d_out, d_in)
+        Housing sections from ``housing_start`` towards the rear (m).
+    bearing_sets : sequence of MountedSet
+        The bearings.
+    housing_start : float
+        x of the housing front face (m).
+    sleeve : Sleeve, optional
+        The sliding sleeve; required when a set has ``outer='sleeve'``.
+    preload : SpringPreload or RigidPreload
+        The preload mechanism (acts on the sleeve). Default: constant force.
+    mounting : SoftSupports or FlangeMount
+        How the housing is held. Default: free-free on soft supports.
+    disks : sequence of spindle_dyn.Disk
+        Rigid disks on the shaft; their ``x`` is in spindle coordinates (m).
+    interface : str
+        Spindle taper (a key of ``tooling.TAPERS``, for example ``"CAT40"``).
+    tool : tooling.ToolAssembly, optional
+        Holder and tool at the nose; None for the bare spindle.
+    shaft_material, housing_material : Material
+        Default steel (E = 211 GPa, nu = 0.3, rho = 7810 kg/m^3).
+    max_rpm : float
+        Speed limit (rev/min), > 0; faster operating points warn.
+    max_element_length : float
+        Mesh size (m), > 0.
+    damping : float or dict
+        Modal damping: one ratio for every mode, or ``{1: 0.06, 4: 0.015, "other": 0.03}``
+        keyed by the lateral mode number (1-based, a y/z pair counts once).
+    switches : Switches
+        Speed effects included.
+    points : dict of str to (str, float)
+        Extra named points ``name -> (beam, x)`` with beam ``'shaft'``, ``'housing'`` or
+        ``'sleeve'``.
+    name : str
+        Label.
+    description : str
+        Where the dimensions come from.
+    """
+
+    shaft: tuple
+    housing: tuple
+    bearing_sets: tuple
+    housing_start: float = 0.0
+    sleeve: Sleeve | None = None
+    preload: object = field(default_factory=SpringPreload)
+    mounting: object = field(default_factory=SoftSupports)
+    disks: tuple = ()
+    interface: str = "CAT40"
+    tool: object = None
+    shaft_material: object = None
+    housing_material: object = None
+    max_rpm: float = 15000.0
+    max_element_length: float = 0.012
+    damping: object = field(default_factory=lambda: dict(SEED_DAMPING))
+    switches: Switches = field(default_factory=Switches)
+    points: dict = field(default_factory=dict)
+    name: str = ""
+    description: str = ""
+
+    def __post_init__(self):
+        object.__setattr__(self, "shaft", _sections("shaft", self.shaft))
+        object.__setattr__(self, "housing", _sections("housing", self.housing))
+        object.__setattr__(self, "housing_start", val.finite("housing_start", self.housing_start))
+        for name in ("shaft_material", "housing_material"):
+            mat = getattr(self, name)
+            object.__setattr__(self, name, _material(name, mat if mat is not None
+                                                     else _default_material()))
+        object.__setattr__(self, "max_rpm", val.positive("max_rpm", self.max_rpm))
+        object.__setattr__(self, "max_element_length",
+                           val.positive("max_element_length", self.max_element_length))
+        if not isinstance(self.switches, Switches):
+            raise InputError("switches", self.switches, "a spindle_dyn.Switches")
+        if not isinstance(self.preload, (SpringPreload, RigidPreload)):
+            raise InputError("preload", self.preload, "SpringPreload or RigidPreload")
+        if not isinstance(self.mounting, (SoftSupports, FlangeMount)):
+            raise InputError("mounting", self.mounting, "SoftSupports or FlangeMount")
+        if self.sleeve is not None and not isinstance(self.sleeve, Sleeve):
+            raise InputError("sleeve", self.sleeve, "a spindle_dyn.Sleeve or None")
+        sets = tuple(self.bearing_sets)
+        if not sets or not all(isinstance(s, MountedSet) for s in sets):
+            raise InputError("bearing_sets", sets, "one or more spindle_dyn.MountedSet")
+        object.__setattr__(self, "bearing_sets", sets)
+        names = [s.name for s in sets]
+        if len(set(names)) != len(names):
+            raise InputError("bearing_sets", names, "sets with distinct names")
+        object.__setattr__(self, "disks", tuple(self.disks))
+        object.__setattr__(self, "damping", _check_damping(self.damping))
+        object.__setattr__(self, "points", dict(self.points))
+        self._check_geometry()
+
+    # ------------------------------------------------------------------ geometry checks
+    @property
+    def shaft_length(self) -> float:
+        """Length of the spindle shaft from the nose (m)."""
+        return float(sum(s[0] for s in self.shaft))
+
+    @property
+    def housing_end(self) -> float:
+        """x of the housing rear end (m)."""
+        return self.housing_start + float(sum(s[0] for s in self.housing))
+
+    @property
+    def tip_x(self) -> float | None:
+        """x of the tool tip (m, negative), or None without a tool."""
+        return None if self.tool is None else -float(self.tool.tip_x)
+
+    def _beam_range(self, beam):
+        if beam == "shaft":
+            lo = self.tip_x if self.tool is not None else 0.0
+            return lo, self.shaft_length
+        if beam == "housing":
+            return self.housing_start, self.housing_end
+        if beam == "sleeve":
+            if self.sleeve is None:
+                raise InputError("sleeve", None, "a Sleeve (a bearing set or point uses it)")
+            return self.sleeve.x_start, self.sleeve.x_end
+        raise InputError("beam", beam, "'shaft', 'housing' or 'sleeve'")
+
+    def _check_geometry(self):
+        tol = 1e-9
+        intervals = []
+        for s in self.bearing_sets:
+            for label, x in zip(s.labels, s.positions):
+                for beam in ("shaft", s.outer):
+                    lo, hi = self._beam_range(beam)
+                    if beam == "shaft":
+                        lo = 0.0
+                    if not lo - tol <= x <= hi + tol:
+                        raise InputError(f"bearing_sets[{s.name}].positions", x,
+                                         f"positions on the {beam}, [{lo:.6g}, {hi:.6g}] m")
+                intervals.append((x - 0.5 * s.width, x + 0.5 * s.width, label))
+        intervals.sort()
+        for a, b in zip(intervals, intervals[1:]):
+            if b[0] < a[1] - tol:
+                raise InputError("bearing_sets", f"{a[2]} and {b[2]} overlap",
+                                 "bearings whose widths do not overlap (centre distance >= "
+                                 "half the sum of the widths)")
+        if self.sleeve is not None:
+            lo, hi = self.sleeve.x_start, self.sleeve.x_end
+            if lo < self.housing_start - tol or hi > self.housing_end + tol:
+                raise InputError("sleeve", (lo, hi), f"inside the housing, [{self.housing_start}, "
+                                                     f"{self.housing_end}] m")
+        elif any(s.outer == "sleeve" for s in self.bearing_sets):
+            raise InputError("sleeve", None, "a Sleeve (a bearing set has outer='sleeve')")
+        for i, d in enumerate(self.disks):
+            x = getattr(d, "x", None)
+            if x is None:
+                raise InputError(f"disks[{i}]", d, "a spindle_dyn.Disk")
+            lo, hi = self._beam_range("shaft")
+            if not lo - tol <= x <= hi + tol:
+                raise InputError(f"disks[{i}].x", x, f"a position on the shaft, [{lo:.6g}, {hi:.6g}] m")
+        for name, spec in self.points.items():
+            try:
+                beam, x = spec
+                x = float(x)
+            except (TypeError, ValueError):
+                raise InputError(f"points[{name!r}]", spec, "(beam, x) with beam 'shaft', "
+                                                            "'housing' or 'sleeve'") from None
+            lo, hi = self._beam_range(beam)
+            if not lo - tol <= x <= hi + tol:
+                raise InputError(f"points[{name!r}]", spec, f"x on the {beam}, [{lo:.6g}, {hi:.6g}] m")
+        if isinstance(self.mounting, (SoftSupports, FlangeMount)) and \
+                self.mounting.positions is not None:
+            for x in self.mounting.positions:
+                if not self.housing_start - tol <= x <= self.housing_end + tol:
+                    raise InputError("mounting.positions", x, f"positions on the housing, "
+                                     f"[{self.housing_start}, {self.housing_end}] m")
+        self._check_tool()
+
+    def _check_tool(self):
+
+        if self.interface not in TAPERS:
+            raise InputError("interface", self.interface, "one of " + ", ".join(TAPERS))
+        taper = TAPERS[self.interface]
+        nose_d_out = self.shaft[0][1]
+        if taper.gauge_diameter >= nose_d_out:
+            raise InputError("interface", self.interface,
+                             f"a taper narrower than the shaft nose (d_out = {nose_d_out} m)")
+        if taper.taper_length >= self.shaft_length:
+            raise InputError("interface", self.interface, "a taper shorter than the shaft")
+        if self.tool is None:
+            return
+        tool = self.tool
+        if not all(hasattr(tool, a) for a in ("holder", "tool", "tip_x", "sections")):
+            raise InputError("tool", type(tool).__name__, "a tooling.ToolAssembly or None")
+        holder = tool.holder
+        if holder.taper and holder.taper != self.interface:
+            raise InputError("tool.holder.taper", holder.taper,
+                             f"'{self.interface}' (the spindle interface)")
+        for i, s in enumerate(holder.taper_sections):
+            if s.d_out > taper.gauge_diameter * (1 + 1e-9):
+                raise InputError(f"tool.holder.taper_sections[{i}].d_out", s.d_out,
+                                 f"<= {taper.gauge_diameter} m (the spindle taper bore)")
+        if sum(s.length for s in holder.taper_sections) > taper.taper_length * (1 + 1e-9):
+            raise InputError("tool.holder.taper_sections", "too long",
+                             f"<= {taper.taper_length} m (the spindle taper)")
+        for i, s in enumerate(tool.sections()):
+            if s.d_out > 3.0 * nose_d_out:
+                raise InputError(f"tool.sections[{i}].d_out", s.d_out,
+                                 f"<= {3.0 * nose_d_out:.4g} m (3 x the spindle nose)")
+
+    # ------------------------------------------------------------------ variants
+    def with_switches(self, gyroscopic: bool | None = None, centrifugal: bool | None = None, *,
+                      shaft_gyroscopic: bool | None = None, shaft_centrifugal: bool | None = None,
+                      bearing_gyroscopic: bool | None = None,
+                      bearing_centrifugal: bool | None = None,
+                      bearing_speed: bool | None = None) -> "Spindle":
+        """Copy with speed effects switched on or off.
+
+        Parameters
+        ----------
+        gyroscopic, centrifugal : bool, optional
+            Set both the shaft and the bearing effect (the specific switches win).
+        shaft_gyroscopic, shaft_centrifugal, bearing_gyroscopic, bearing_centrifugal,
+        bearing_speed : bool, optional
+            See :class:`Switches`.
+
+        Returns
+        -------
+        Spindle
+        """
+        s = self.switches
+        kw = {}
+        if gyroscopic is not None:
+            kw.update(shaft_gyroscopic=gyroscopic, bearing_gyroscopic=gyroscopic)
+        if centrifugal is not None:
+            kw.update(shaft_centrifugal=centrifugal, bearing_centrifugal=centrifugal)
+        for k, v in (("shaft_gyroscopic", shaft_gyroscopic), ("shaft_centrifugal", shaft_centrifugal),
+                     ("bearing_gyroscopic", bearing_gyroscopic),
+                     ("bearing_centrifugal", bearing_centrifugal), ("bearing_speed", bearing_speed)):
+            if v is not None:
+                kw[k] = v
+        return replace(self, switches=replace(s, **kw))
+
+    def with_tool(self, tool) -> "Spindle":
+        """Copy with another tool assembly (or None for the bare spindle)."""
+        return replace(self, tool=tool)
+
+    def with_damping(self, damping) -> "Spindle":
+        """Copy with other modal damping (one ratio, or a dict by lateral mode number)."""
+        return replace(self, damping=damping)
+
+    def check_rpm(self, rpm, field_name="rpm") -> float:
+        """Validate a speed (rev/min, >= 0); warn above ``max_rpm``."""
+        r = val.non_negative(field_name, rpm)
+        if r > self.max_rpm * (1 + 1e-12):
+            warnings.warn(f"{field_name} = {r:g} rev/min is above the spindle's limit "
+                          f"max_rpm = {self.max_rpm:g}", ChatterkitWarning, stacklevel=3)
+        return r
+
+    # ------------------------------------------------------------------ analyses
+    def model(self):
+        """The finite-element model (cached per description): :class:`SpindleModel`."""
+        from spindle_dyn.spindle.model import build_model
+
+        cached = self.__dict__.get("_model")
+        if cached is None:
+            cached = build_model(self)
+            object.__setattr__(self, "_model", cached)
+        return cached
+
+    def operating_point(self, rpm: float = 0.0, preload: float = 900.0, loads=None, *,
+                        guess=None, tol: float = 1e-9):
+        """Nonlinear static solution at a speed, preload and external load set.
+
+        Parameters
+        ----------
+        rpm : float
+            Spindle speed (rev/min), >= 0 (above ``max_rpm`` warns).
+        preload : float
+            Preload force (N), > 0 (see :class:`SpringPreload`, :class:`RigidPreload`).
+        loads : dict of str to sequence, optional
+            External loads at named points: ``{"tool_tip": (Fx, Fy, Fz)}`` (N) or with
+            moments ``(Fx, Fy, Fz, My, Mz)`` (N, N m).
+        guess : OperatingPoint, optional
+            A previous solution to warm-start from.
+        tol : float
+            Relative residual tolerance of the Newton-Raphson solution.
+
+        Returns
+        -------
+        spindle_dyn.OperatingPoint
+        """
+        from spindle_dyn.spindle.sweeps import operating_point
+
+        return operating_point(self, rpm=rpm, preload=preload, loads=loads, guess=guess, tol=tol)
+
+    def speed_frf(self, rpm, freq_hz, preload: float = 900.0, point: str = "tool_tip", **kw):
+        """Tool-point FRFs over speeds: see :func:`spindle_dyn.spindle.sweeps.speed_frf`."""
+        from spindle_dyn.spindle.sweeps import speed_frf
+
+        return speed_frf(self, rpm=rpm, freq_hz=freq_hz, preload=preload, point=point, **kw)
+
+    def campbell(self, rpm, preload: float = 900.0, n: int = 8, **kw):
+        """Campbell diagram with the bearings updated per speed: see
+        :func:`spindle_dyn.spindle.sweeps.campbell`."""
+        from spindle_dyn.spindle.sweeps import campbell
+
+        return campbell(self, rpm=rpm, preload=preload, n=n, **kw)
+
+    def stiffness_map(self, preload, rpm, **kw):
+        """Bearing stiffness over preload x speed: see
+        :func:`spindle_dyn.spindle.sweeps.stiffness_map`."""
+        from spindle_dyn.spindle.sweeps import stiffness_map
+
+        return stiffness_map(self, preload=preload, rpm=rpm, **kw)
+
+    def time_history(self, force, duration: float, dt: float, rpm: float = 0.0,
+                     preload: float = 900.0, **kw):
+        """Nonlinear Newmark time history: see :func:`spindle_dyn.spindle.time_history.time_history`."""
+        from spindle_dyn.spindle.time_history import time_history
+
+        return time_history(self, force=force, duration=duration, dt=dt, rpm=rpm,
+                            preload=preload, **kw)
+
+
+def _check_damping(damping):
+    if isinstance(damping, dict):
+        out = {}
+        for k, v in damping.items():
+            if k != "other" and not (isinstance(k, (int, np.integer)) and k >= 1):
+                raise InputError("damping", k, "keys: lateral mode numbers (int >= 1) or 'other'")
+            out[k] = val.in_range(f"damping[{k!r}]", v, 0.0, 1.0, high_open=True)
+        out.setdefault("other", 0.03)
+        return out
+    return val.in_range("damping", damping, 0.0, 1.0, high_open=True)
+
+
+def damping_for_mode(damping, number: int) -> float:
+    """Damping ratio of lateral mode ``number`` (1-based)."""
+    if isinstance(damping, dict):
+        return float(damping.get(number, damping["other"]))
+    return float(damping)

@@ -1,0 +1,415 @@
+"""Finite-element model of a :class:`spindle_dyn.Spindle`: beams, links, nonlinear bearings.
+
+Built once per spindle description (:meth:`Spindle.model`). Global matrices come from
+:class:`spindle_dyn.rotor.assembly.Assembly` (the shaft, with holder and tool, is the first beam; then
+the housing and the sleeve). This module adds what the nonlinear spindle needs on top:
+
+- the static residual (seed eq. 43 without inertia, MODEL.md sec. 5)::
+
+      R(x) = (K_beam + K_links - Omega^2 M_C,rot) x + f_B(x) - F = 0
+
+  with ``f_B`` the internal forces of the nonlinear angular-contact bearings (issue 3's Jones
+  element) at the relative displacement of their rings: small-displacement theory for the
+  beams, so that force and moment equilibrium hold exactly in the undeformed configuration;
+- its exact tangent ``dR/dx`` (bearings' 10 x 10 tangents), used by Newton-Raphson;
+- the geometric (prestress) stiffness ``K_P = sum_e N_e K_P,e`` of the element axial forces
+  ``N_e = (E A / L)(u_2 - u_1)`` of the static solution (the preload path; seed Appendix A),
+  which the linearised dynamics add: ``K_T = dR/dx + K_P`` (seed eq. 44);
+- the rotating subset of the model: gyroscopic and centrifugal matrices of the shaft, holder,
+  tool and the disks on the shaft only (the housing and the sleeve do not spin).
+
+Bearing orientation: a set's ``direction`` is passed to the bearing as its ``orientation``
+(-1 mirrors x: ``S = diag(-1, 1, 1, -1, -1)``, issue 3).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from chatterkit.errors import InputError
+from spindle_dyn.rotor.assembly import Assembly, rpm_to_omega
+from spindle_dyn.rotor.beam import N_NODE_DOF, element_matrices
+from spindle_dyn.rotor.disk import Disk
+from spindle_dyn.rotor.linear_bearing import LinearBearing
+from spindle_dyn.rotor.material import Material
+from spindle_dyn.rotor.shaft import Shaft
+from spindle_dyn.spindle.description import RigidPreload, SoftSupports
+from tooling import TAPERS
+
+
+def as_material(m) -> Material:
+    """A spindle_dyn.Material from any object with E, nu, rho."""
+    if isinstance(m, Material):
+        return m
+    return Material(E=float(m.E), nu=float(m.nu), rho=float(m.rho), name=getattr(m, "name", ""))
+
+
+def equivalent_section(layers):
+    """One hollow section equivalent to concentric layers acting as parallel beams.
+
+    Parameters
+    ----------
+    layers : sequence of (d_out, d_in, material)
+        Outermost first (m).
+
+    Returns
+    -------
+    d_out, d_in : float
+        Outer diameter of the outermost and inner diameter of the innermost layer (m).
+    material : Material
+        E and rho chosen so that E I and rho A equal the sums over the layers (nu of the
+        outermost layer). The rotary inertia then differs slightly from the layered value;
+        this is the parallel-beam model of Schmitz & Smith (Machining Dynamics, sec. 6.4).
+    """
+    if len(layers) == 1:
+        d_out, d_in, mat = layers[0]
+        return float(d_out), float(d_in), as_material(mat)
+    d_out = float(layers[0][0])
+    d_in = float(min(l[1] for l in layers))
+    area = np.pi * (d_out ** 2 - d_in ** 2) / 4.0
+    inertia = np.pi * (d_out ** 4 - d_in ** 4) / 64.0
+    ei = sum(float(m.E) * np.pi * (do ** 4 - di ** 4) / 64.0 for do, di, m in layers)
+    ra = sum(float(m.rho) * np.pi * (do ** 2 - di ** 2) / 4.0 for do, di, m in layers)
+    outer = layers[0][2]
+    return d_out, d_in, Material(E=ei / inertia, nu=float(outer.nu), rho=ra / area,
+                                 name="equivalent " + "+".join(getattr(l[2], "name", "") or "layer"
+                                                               for l in layers))
+
+
+def shaft_sections(spindle):
+    """Sections of the rotating beam, tool tip to rear: ``(x0, [(length, d_out, d_in, Material)])``.
+
+    The tool and holder (``tooling.ToolAssembly.sections``) come first, reversed so that x
+    increases from the tip towards the spindle; the first ``taper_length`` of the spindle
+    shaft gets the taper bore, filled by the holder's taper shank (fused to the spindle: no
+    joint compliance) when a tool is fitted.
+    """
+
+    shaft_mat = as_material(spindle.shaft_material)
+    out = []
+    x0 = 0.0
+    if spindle.tool is not None:
+        secs = list(spindle.tool.sections())[::-1]
+        for s in secs:
+            d_out, d_in, mat = equivalent_section(s.layers())
+            out.append((float(s.length), d_out, d_in, mat))
+        x0 = -float(sum(s.length for s in secs))
+        taper_secs = list(spindle.tool.holder.taper_sections)
+        filled = True
+    else:
+        taper_secs = list(TAPERS[spindle.interface].taper_sections())
+        filled = False
+    # taper steps (spindle coordinates, from the nose inwards)
+    t_edges = np.concatenate([[0.0], np.cumsum([s.length for s in taper_secs])])
+    s_edges = np.concatenate([[0.0], np.cumsum([s[0] for s in spindle.shaft])])
+    edges = np.unique(np.concatenate([s_edges, t_edges[t_edges < s_edges[-1]]]))
+    keep = np.concatenate([[True], np.diff(edges) > 1e-12])
+    edges = edges[keep]
+    for a, b in zip(edges[:-1], edges[1:]):
+        m = 0.5 * (a + b)
+        i = int(np.clip(np.searchsorted(s_edges, m) - 1, 0, len(spindle.shaft) - 1))
+        length, d_out, d_in = spindle.shaft[i]
+        if m < t_edges[-1]:
+            k = int(np.clip(np.searchsorted(t_edges, m) - 1, 0, len(taper_secs) - 1))
+            ts = taper_secs[k]
+            bore = max(float(ts.d_out), d_in)
+            if bore >= d_out:
+                raise InputError("interface", spindle.interface,
+                                 f"a taper that fits in the shaft nose (bore {bore} m >= d_out "
+                                 f"{d_out} m at x = {m:.4g} m)")
+            layers = [(d_out, bore, shaft_mat)]
+            if filled:
+                layers += [(d, di, mm) for d, di, mm in ts.layers()]
+            d_o, d_i, mat = equivalent_section(layers)
+            out.append((float(b - a), d_o, d_i, mat))
+        else:
+            out.append((float(b - a), d_out, d_in, shaft_mat))
+    return x0, out
+
+
+@dataclass(frozen=True)
+class BearingElement:
+    """One nonlinear bearing of the assembled model.
+
+    Attributes
+    ----------
+    label : str
+        ``set-name-k``.
+    set_name : str
+    bearing : AngularContactBearing
+    direction : int
+        +1 or -1 (see :mod:`spindle_dyn.spindle.description`).
+    x : float
+        Axial position (m).
+    outer_beam : str
+        'housing' or 'sleeve'.
+    inner_dofs, outer_dofs : ndarray of int, shape (5,)
+        Global DOFs of the inner-ring (shaft) and outer-ring nodes.
+    """
+
+    label: str
+    set_name: str
+    bearing: object
+    direction: int
+    x: float
+    outer_beam: str
+    inner_dofs: np.ndarray
+    outer_dofs: np.ndarray
+
+    def relative_displacement(self, q):
+        """(dx, dy, dz, theta_y, theta_z) of the inner ring relative to the outer (m, rad)."""
+        return q[self.inner_dofs] - q[self.outer_dofs]
+
+
+class SpindleModel:
+    """Assembled finite-element model of a spindle (see the module docstring).
+
+    Attributes
+    ----------
+    spindle : Spindle
+    assembly : spindle_dyn.rotor.assembly.Assembly
+    n_dof : int
+    M : sparse
+        Mass (beams and disks).
+    G_rot : sparse
+        Gyroscopic matrix of the rotating parts (skew; times Omega).
+    MC_rot : sparse
+        Centrifugal matrix of the rotating parts (times Omega^2).
+    K_lin : sparse
+        Beam stiffness plus linear links (sleeve guides, preload spring or lock, supports).
+    bearings : list of BearingElement
+    points : dict of str to ndarray
+        Named points -> their 5 global DOFs.
+    """
+
+    def __init__(self, spindle):
+        self.spindle = spindle
+        sw = spindle.switches
+        x0, secs = shaft_sections(spindle)
+        mel = spindle.max_element_length
+        shaft = Shaft(secs, max_element_length=mel, x0=x0, name="shaft")
+        housing = Shaft([(l, do, di) for l, do, di in spindle.housing],
+                        material=as_material(spindle.housing_material), max_element_length=mel,
+                        x0=spindle.housing_start, name="housing")
+        beams = [shaft, housing]
+        if spindle.sleeve is not None:
+            sl = spindle.sleeve
+            beams.append(Shaft([(l, do, di) for l, do, di in sl.sections],
+                               material=as_material(sl.material), max_element_length=mel,
+                               x0=sl.x_start, name="sleeve"))
+        links = []
+        outputs = [("shaft", 0.0), ("housing", spindle.housing_start)]
+        points = {"nose": ("shaft", 0.0), "housing_nose": ("housing", spindle.housing_start)}
+        if spindle.tool is not None:
+            points["tool_tip"] = ("shaft", x0)
+            points["holder_face"] = ("shaft", -float(spindle.tool.holder_face_x))
+        for name, (beam, x) in spindle.points.items():
+            points[name] = (beam, float(x))
+        outputs += list(points.values())
+        # mounting
+        mnt = spindle.mounting
+
+        self.soft_supports = isinstance(mnt, SoftSupports)
+        if isinstance(mnt, SoftSupports):
+            pos = mnt.positions if mnt.positions is not None else (spindle.housing_start,
+                                                                    spindle.housing_end)
+            for x in pos:
+                links.append(LinearBearing(x=x, kyy=mnt.radial_stiffness, kzz=mnt.radial_stiffness,
+                                           kxx=mnt.axial_stiffness, beam="housing",
+                                           name="soft support"))
+        else:
+            for x in mnt.positions:
+                links.append(LinearBearing(x=x, kyy=mnt.radial_stiffness, kzz=mnt.radial_stiffness,
+                                           kxx=mnt.axial_stiffness, k_tilt=mnt.tilt_stiffness,
+                                           beam="housing", name="flange"))
+        self.n_support_links = len(links)
+        # sleeve guides and preload element
+        self.preload_dofs = None
+        self.preload_sign = 0.0
+        self.rigid = isinstance(spindle.preload, RigidPreload)
+        sleeve_sets = [s for s in spindle.bearing_sets if s.outer == "sleeve"]
+        if spindle.sleeve is not None:
+            sl = spindle.sleeve
+            for x in sl.links:
+                links.append(LinearBearing(x=x, kyy=sl.radial_stiffness, kzz=sl.radial_stiffness,
+                                           beam="sleeve", to_beam="housing", name="sleeve guide"))
+            k_ax = spindle.preload.lock_stiffness if self.rigid else spindle.preload.stiffness
+            if k_ax > 0.0:
+                links.append(LinearBearing(x=sl.x_start, kxx=k_ax, beam="sleeve", to_beam="housing",
+                                           name="preload spring" if not self.rigid else "preload lock"))
+            outputs += [("sleeve", sl.x_start), ("housing", sl.x_start)]
+            if sleeve_sets:
+                dirs = {s.direction for s in sleeve_sets}
+                if len(dirs) != 1:
+                    raise InputError("bearing_sets", [s.name for s in sleeve_sets],
+                                     "sets in the sleeve all mounted the same way")
+                # the preload pushes the sleeve so that its outer rings load their sets
+                self.preload_sign = -float(dirs.pop())
+        if not sleeve_sets:
+            raise InputError("bearing_sets", [s.name for s in spindle.bearing_sets],
+                             "at least one set with outer='sleeve' (the preload acts on the sleeve)")
+        disks = []
+        for d in spindle.disks:
+            disks.append(Disk(x=d.x, mass=d.mass, Id=d.Id, Ip=d.Ip, beam="shaft", name=d.name))
+        for s in spindle.bearing_sets:
+            for x in s.positions:
+                outputs += [("shaft", x), (s.outer, x)]
+        asm = Assembly(beams, disks=disks, bearings=links, outputs=outputs)
+        self.assembly = asm
+        self.n_dof = asm.n_dof
+        n = self.n_dof
+        # rotating DOFs: the shaft beam (index 0) and everything on it
+        shaft_nodes = asm.meshes[0].nodes
+        rot = np.zeros(n)
+        rot[(N_NODE_DOF * shaft_nodes[:, None] + np.arange(N_NODE_DOF)).ravel()] = 1.0
+        D = sp.diags(rot)
+        self.rotating = rot.astype(bool)
+        self.M = asm.M.tocsr()
+        self.G_rot = (D @ asm.G @ D).tocsr() if sw.shaft_gyroscopic else sp.csr_matrix((n, n))
+        self.MC_rot = (D @ asm.MC @ D).tocsr()
+        K_links, C_links = asm.bearing_matrices(0.0)
+        self.K_links = K_links.tocsr()
+        self.C_links = C_links.tocsr()
+        self.K_lin = (asm.K_beam + K_links).tocsr()
+        # support links only (for the reaction check)
+        self.K_support = sp.csr_matrix((n, n))
+        for b in links[:self.n_support_links]:
+            dofs = asm.dofs(b.beam, b.x)
+            self.K_support = self.K_support + asm.scatter(asm.node(b.beam, b.x), None, b.stiffness(0.0))
+        self.K_support = self.K_support.tocsr()
+        self._geometric_setup()
+        # bearings
+        self.bearings = []
+        for s in spindle.bearing_sets:
+            for label, x in zip(s.labels, s.positions):
+                self.bearings.append(BearingElement(
+                    label=label, set_name=s.name, bearing=s.bearing, direction=s.direction, x=x,
+                    outer_beam=s.outer, inner_dofs=asm.dofs("shaft", x),
+                    outer_dofs=asm.dofs(s.outer, x)))
+        rows, cols = [], []
+        for b in self.bearings:
+            dofs = np.concatenate([b.inner_dofs, b.outer_dofs])
+            r_, c_ = np.meshgrid(dofs, dofs, indexing="ij")
+            rows.append(r_.ravel()); cols.append(c_.ravel())
+        self._brg_rows = np.concatenate(rows)
+        self._brg_cols = np.concatenate(cols)
+        self.points = {name: asm.dofs(beam, x) for name, (beam, x) in points.items()}
+        self.point_specs = points
+        if spindle.sleeve is not None and sleeve_sets:
+            self.preload_dofs = (asm.dof("sleeve", spindle.sleeve.x_start, "x"),
+                                 asm.dof("housing", spindle.sleeve.x_start, "x"))
+
+    # ------------------------------------------------------------------ geometric stiffness
+    def _geometric_setup(self):
+        asm = self.assembly
+        rows, cols, vals, elem = [], [], [], []
+        ea_l, u1, u2 = [], [], []
+        for e, (bi, na, nb) in enumerate(asm.elements):
+            bm = asm.meshes[bi]
+            k = na - bm.first_node
+            mesh = bm.mesh
+            em = element_matrices(mesh.lengths[k], mesh.d_out[k], mesh.d_in[k], mesh.materials[k],
+                                  shear=asm.shear, rotary_inertia=asm.rotary_inertia)
+            dofs = np.arange(N_NODE_DOF * na, N_NODE_DOF * (na + 2))
+            r, c = np.meshgrid(dofs, dofs, indexing="ij")
+            nz = em.KP != 0.0
+            rows.append(r[nz]); cols.append(c[nz]); vals.append(em.KP[nz])
+            elem.append(np.full(int(nz.sum()), e))
+            ea_l.append(em.K[0, 0])          # E A / L
+            u1.append(N_NODE_DOF * na)
+            u2.append(N_NODE_DOF * nb)
+        self._kp_rows = np.concatenate(rows)
+        self._kp_cols = np.concatenate(cols)
+        self._kp_vals = np.concatenate(vals)
+        self._kp_elem = np.concatenate(elem)
+        self.element_ea_l = np.asarray(ea_l)
+        self._u1 = np.asarray(u1)
+        self._u2 = np.asarray(u2)
+        self._elem_dofs = np.stack([np.arange(N_NODE_DOF * na, N_NODE_DOF * (na + 2))
+                                    for _, na, _ in asm.elements])
+
+    def axial_forces(self, q):
+        """Tensile axial force in every element (N) for the state ``q``."""
+        return self.element_ea_l * (q[self._u2] - q[self._u1])
+
+    def geometric_stiffness(self, N):
+        """Sum of N_e K_P,e (sparse) for element forces ``N`` (N)."""
+        return sp.coo_matrix((self._kp_vals * N[self._kp_elem], (self._kp_rows, self._kp_cols)),
+                             shape=(self.n_dof, self.n_dof)).tocsr()
+
+    # ------------------------------------------------------------------ bearings
+    def bearing_state(self, element, q, rpm, switches, guess=None):
+        """State of one bearing at the global displacement ``q`` and shaft speed ``rpm``.
+
+        The bearing's own ``orientation`` handles the mounting direction (issue 3's
+        AngularContactBearing mirrors x for ``orientation=-1``); displacements and loads are
+        in the global frame.
+        """
+        d = q[element.inner_dofs] - q[element.outer_dofs]
+        kw = dict(gyroscopic=bool(switches.bearing_gyroscopic),
+                  centrifugal=bool(switches.bearing_centrifugal), orientation=element.direction)
+        if guess is not None:
+            kw["warm_start"] = guess
+        r = rpm if switches.bearing_speed else 0.0
+        return element.bearing.state(displacement=d, rpm=r, **kw)
+
+    # ------------------------------------------------------------------ residual
+    def linear_stiffness(self, rpm, switches):
+        """K_beam + K_links - Omega^2 M_C,rot (when the centrifugal switch is on)."""
+        omega = rpm_to_omega(rpm)
+        K = self.K_lin
+        if switches.shaft_centrifugal and omega != 0.0:
+            K = K - omega ** 2 * self.MC_rot
+        return K.tocsr()
+
+    def residual(self, q, K0, F, rpm, switches, guesses=None, tangent=True):
+        """Static residual R(q) and its tangent (see the module docstring).
+
+        The bearings add their inner-ring loads at the inner-ring DOFs and their outer-ring
+        internal forces at the outer-ring DOFs (these differ from minus the inner ones at
+        speed by the balls' centrifugal forces and gyroscopic moments); the tangent is the
+        bearing's 10 x 10 ``stiffness_full``.
+
+        Returns
+        -------
+        R : ndarray
+        K : sparse or None
+        states : list
+            Bearing states in the order of ``self.bearings``.
+        """
+        R = K0 @ q - F
+        states = []
+        for i, b in enumerate(self.bearings):
+            g = None if guesses is None else guesses[i]
+            st = self.bearing_state(b, q, rpm, switches, guess=g)
+            states.append(st)
+            R[b.inner_dofs] += st.loads
+            R[b.outer_dofs] += st.outer_loads
+        if not tangent:
+            return R, None, states
+        K = (K0 + self.bearing_tangent(states)).tocsr()
+        return R, K, states
+
+    def bearing_tangent(self, states):
+        """Global tangent stiffness of the bearings alone (sparse)."""
+        vals = [np.asarray(st.stiffness_full, dtype=float).ravel() for st in states]
+        return sp.coo_matrix((np.concatenate(vals), (self._brg_rows, self._brg_cols)),
+                             shape=(self.n_dof, self.n_dof)).tocsr()
+
+    def dofs(self, beam, x):
+        """The 5 global DOFs at (beam, x)."""
+        return self.assembly.dofs(beam, x)
+
+    def point_dofs(self, name):
+        """The 5 global DOFs of a named point."""
+        if name not in self.points:
+            raise InputError("point", name, "one of " + ", ".join(repr(p) for p in self.points))
+        return self.points[name]
+
+
+def build_model(spindle) -> SpindleModel:
+    """Assemble the finite-element model of a spindle description."""
+    return SpindleModel(spindle)

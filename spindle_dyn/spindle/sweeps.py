@@ -1,0 +1,481 @@
+"""Analyses of a :class:`spindle_dyn.Spindle`: nonlinear statics at an operating point, and
+the sweeps built on it (speed-dependent tool-point FRFs, Campbell diagram, stiffness maps).
+
+The static solution follows MODEL.md sec. 5: start from the axial-only preload solution
+(each bearing's axial deflection under its share of the preload, from the bearing's own inverse
+solution), converge the preload state by Newton-Raphson, then add the external (cutting) loads
+with load stepping. A previous operating point (the previous speed of a sweep) is a warm start.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from chatterkit import validation as val
+from chatterkit.errors import ConvergenceError, InputError
+from spindle_dyn.frf.speed_dependent import SpeedDependentFRF
+from spindle_dyn.rotor.campbell import CampbellResult, track
+from spindle_dyn.spindle.description import SpringPreload
+from spindle_dyn.spindle.operating_point import OperatingPoint
+from spindle_dyn.spindle.statics import NewtonReport, _StepFailed, newton, solve_static
+
+__all__ = ["operating_point", "speed_frf", "campbell", "stiffness_map"]
+
+
+def _loads_vector(model, loads):
+    F = np.zeros(model.n_dof)
+    clean = {}
+    if loads is None:
+        return F, clean
+    if not isinstance(loads, dict):
+        raise InputError("loads", loads, "a dict point name -> (Fx, Fy, Fz[, My, Mz]) in N, N m")
+    for name, value in loads.items():
+        dofs = model.point_dofs(name)
+        v = val.finite_array(f"loads[{name!r}]", value, ndim=1)
+        if v.size not in (3, 5):
+            raise InputError(f"loads[{name!r}]", tuple(v), "(Fx, Fy, Fz) N or (Fx, Fy, Fz, My, Mz)")
+        F[dofs[:v.size]] += v
+        clean[name] = tuple(float(a) for a in v)
+    return F, clean
+
+
+def _preload_vector(model, force, offset_force=None):
+    """Constant forces of the preload mechanism (N)."""
+    F = np.zeros(model.n_dof)
+    i_s, i_h = model.preload_dofs
+    f = model.preload_sign * force if offset_force is None else offset_force
+    F[i_s] += f
+    F[i_h] -= f
+    return F
+
+
+def _axial_guess(model, preload, rpm, switches):
+    """Displacements that carry the preload axially, bearing by bearing (housing at rest)."""
+    q = np.zeros(model.n_dof)
+    sp_ = model.spindle
+    per_set = {}
+    for s in sp_.bearing_sets:
+        b = s.bearing
+        share = preload / s.n_bearings
+        st = b.axial_displacement(share, rpm if switches.bearing_speed else 0.0,
+                                  gyroscopic=bool(switches.bearing_gyroscopic),
+                                  centrifugal=bool(switches.bearing_centrifugal))
+        dx = float(np.asarray(st.displacement)[0])
+        per_set[s.name] = (s, dx)
+    # shaft axial motion from the housing sets, sleeve from the shaft
+    shaft_u = 0.0
+    housing_sets = [v for v in per_set.values() if v[0].outer == "housing"]
+    if housing_sets:
+        s, dx = housing_sets[0]
+        shaft_u = s.direction * dx
+    asm = model.assembly
+    shaft_nodes = asm.meshes[0].nodes
+    q[5 * shaft_nodes] = shaft_u
+    for s, dx in per_set.values():
+        if s.outer == "sleeve":
+            sl_nodes = asm.meshes[asm.beam_index("sleeve")].nodes
+            q[5 * sl_nodes] = shaft_u - s.direction * dx
+    return q
+
+
+class _Problem:
+    """The static problem at one speed, preload and load set: fun(q, lam) for the solver."""
+
+    def __init__(self, model, rpm, preload, F_ext, switches, rigid_offset=None):
+        self.model = model
+        self.rpm = rpm
+        self.switches = switches
+        self.K0 = model.linear_stiffness(rpm, switches)
+        self.F_pre = _preload_vector(model, preload, rigid_offset)
+        self.F_ext = F_ext
+        self.guesses = None
+        self.states = None
+
+    def __call__(self, q, lam):
+        F = self.F_pre + lam * self.F_ext
+        R, K, states = self.model.residual(q, self.K0, F, self.rpm, self.switches,
+                                           guesses=self.guesses)
+        self.states = states
+        self.guesses = states          # warm-start the ball equilibria of the next evaluation
+        return R, K
+
+
+def _solve(model, rpm, preload, F_ext, switches, q0, tol, rigid_offset=None, cold=True,
+           guess_states=None):
+    """Static solution; falls back to a continuation in speed when the load path folds.
+
+    At high speed and low preload the equilibrium path of the load stepping (preload state
+    first, then the external loads scaled by ``lam`` at the target speed) can reach a limit
+    point: the smallest eigenvalue of the tangent goes through zero at some ``lam < 1`` (the
+    centrifugal softening of the balls and of the shaft, seed eq. 20, almost cancels the
+    bearing stiffness), and no load increment however small can pass it. The equilibrium
+    at the full load then lies on another branch, which is reached from standstill: full
+    loads at 0 rev/min (stiff bearings, no spin softening), then the speed raised step by step
+    with warm starts (:func:`_speed_path`).
+    """
+    try:
+        return _solve_at_speed(model, rpm, preload, F_ext, switches, q0, tol, rigid_offset,
+                               cold, guess_states)
+    except ConvergenceError as first:
+        if rpm <= 0.0 or not np.any(F_ext):
+            raise
+        try:
+            return _speed_path(model, rpm, preload, F_ext, switches, tol, rigid_offset)
+        except ConvergenceError as second:
+            raise ConvergenceError(
+                "Newton-Raphson static solution failed along the load path and along the "
+                "speed path", second.iterations, second.residual,
+                where=f"{first.where}; speed path: {second.where}") from None
+
+
+def _speed_path(model, rpm, preload, F_ext, switches, tol, rigid_offset, min_step=1.0 / 256):
+    """Full loads at standstill, then the speed raised to ``rpm`` with warm starts.
+
+    Each speed increment is a Newton solve of the full problem from the previous speed's
+    equilibrium and ball states; a failed increment is halved (down to ``min_step`` of
+    ``rpm``).
+    """
+
+    q, prob, rep = _solve_at_speed(model, 0.0, preload, F_ext, switches,
+                                   _axial_guess(model, preload, 0.0, switches), tol,
+                                   rigid_offset, True, None)
+    report = NewtonReport(iterations=rep.iterations, load_steps=rep.load_steps,
+                          residual=rep.residual, history=list(rep.history))
+    scale = max(preload, float(np.max(np.abs(F_ext))), 1.0)
+    r, step, n_step = 0.0, 0.25, 0
+    where = f"spindle operating point at {rpm:g} rev/min, preload {preload:g} N"
+    while r < rpm:
+        target = min(rpm, r + step * rpm)
+        nxt = _Problem(model, target, preload, F_ext, switches, rigid_offset)
+        nxt.guesses = list(prob.states)
+        try:
+            qn, its, res = newton(lambda x, lam: nxt(x, 1.0), q, 1.0, scale=scale, tol=tol,
+                                  max_iter=40)
+        except _StepFailed as fail:
+            report.iterations += fail.iteration
+            step *= 0.5
+            if step < min_step:
+                raise ConvergenceError(
+                    "Newton-Raphson static solution failed", fail.iteration, fail.residual,
+                    where=f"{where}, speed step {n_step + 1} ({r:.6g} -> {target:.6g} rev/min),"
+                          f" iteration {fail.iteration}") from None
+            continue
+        nxt(qn, 1.0)
+        q, prob, r = qn, nxt, target
+        n_step += 1
+        report.iterations += its
+        report.load_steps += 1
+        report.history.append((1.0, its, res))
+        report.residual = res
+        step = min(2.0 * step, 1.0)
+    return q, prob, report
+
+
+def _solve_at_speed(model, rpm, preload, F_ext, switches, q0, tol, rigid_offset=None,
+                    cold=True, guess_states=None):
+    scale = max(preload, float(np.max(np.abs(F_ext))) if F_ext.size else 0.0, 1.0)
+    prob = _Problem(model, rpm, preload, F_ext, switches, rigid_offset)
+    if guess_states is not None:
+        prob.guesses = list(guess_states)
+    where = f"spindle operating point at {rpm:g} rev/min, preload {preload:g} N"
+    if cold:
+        # converge the preload state first (lam = 0), then step the external loads
+        try:
+            q0, its, res = newton(prob, q0, 0.0, scale=scale, tol=tol, max_iter=60)
+        except _StepFailed as fail:
+            raise ConvergenceError("Newton-Raphson preload solution failed", fail.iteration,
+                                   fail.residual, where=where + ", load step 0 (preload only), "
+                                   f"iteration {fail.iteration}") from None
+        if not np.any(F_ext):
+            R, K = prob(q0, 0.0)
+            return q0, prob, NewtonReport(iterations=its, load_steps=1, residual=res,
+                                          history=[(0.0, its, res)])
+        q, report = solve_static(prob, q0, scale=scale, tol=tol, first_step=1.0, where=where)
+    else:
+        # warm start: the full problem at once, stepping only if needed
+        def full(q, lam):
+            return prob(q, 1.0)
+        try:
+            q, its, res = newton(full, q0, 1.0, scale=scale, tol=tol, max_iter=40)
+            report = NewtonReport(iterations=its, load_steps=1, residual=res, history=[(1.0, its, res)])
+        except _StepFailed:
+            return _solve_at_speed(model, rpm, preload, F_ext, switches,
+                                   _axial_guess(model, preload, rpm, switches), tol,
+                                   rigid_offset, cold=True)
+    prob(q, 1.0)         # states at the solution
+    return q, prob, report
+
+
+def operating_point(spindle, rpm=0.0, preload=900.0, loads=None, guess=None, tol=1e-9):
+    """Nonlinear static equilibrium of a spindle at a speed, preload and load set.
+
+    Parameters
+    ----------
+    spindle : Spindle
+        The spindle description.
+    rpm : float
+        Spindle speed (rev/min), >= 0.
+    preload : float
+        Preload force (N), > 0: the constant spring or hydraulic force on the sleeve, or for
+        a rigid preload the force it gives at standstill without external load.
+    loads : dict, optional
+        ``{"tool_tip": (Fx, Fy, Fz)}`` (N) or ``(Fx, Fy, Fz, My, Mz)`` at named points.
+    guess : OperatingPoint, optional
+        Warm start (for example the previous speed of a sweep).
+    tol : float
+        Relative residual tolerance (residual / max(preload, load)).
+
+    Returns
+    -------
+    OperatingPoint
+
+    Raises
+    ------
+    ConvergenceError
+        With the load step, iteration and residual, when Newton-Raphson fails; also when
+        the converged state has an angular-contact bearing carrying reverse thrust (balls
+        loaded at negative contact angles, ``BearingState.reverse_thrust``): no physical
+        equilibrium (e.g. the shaft pulled out harder than the preload holds it), a model
+        limitation of the full-circle Jones groove.
+
+    Notes
+    -----
+    Path: preload state at ``rpm``, then the loads stepped. At high speed and low preload that
+    load path can fold (a limit point: the smallest tangent eigenvalue goes through zero) before
+    the full load; the solution is then taken along the speed path instead (full loads at
+    standstill, speed raised with warm starts). Where the model has two stable equilibria for
+    the same speed and loads (below such a fold), the load path's one is returned; a warm
+    ``guess`` follows the guess's branch.
+    """
+
+    rpm = spindle.check_rpm(rpm)
+    preload = val.positive("preload", preload)
+    tol = val.positive("tol", tol)
+    model = spindle.model()
+    F_ext, clean = _loads_vector(model, loads)
+    sw = spindle.switches
+    rigid_offset = None
+    if model.rigid:
+        rigid_offset = _rigid_offset_force(spindle, model, preload)
+    if guess is not None and getattr(guess, "model", None) is model:
+        q0, cold, gs = guess.q.copy(), False, guess.states
+    else:
+        q0, cold, gs = _axial_guess(model, preload, rpm, sw), True, None
+    q, prob, report = _solve(model, rpm, preload, F_ext, sw, q0, tol, rigid_offset, cold, gs)
+    _check_reverse_thrust(model, prob.states, report, rpm, preload)
+    return OperatingPoint(spindle=spindle, model=model, rpm=rpm, preload=preload, loads=clean,
+                          q=q, states=list(prob.states), K0=prob.K0,
+                          F=prob.F_pre + prob.F_ext, report=report)
+
+
+def _check_reverse_thrust(model, states, report, rpm, preload):
+    """ConvergenceError when a converged state loads balls at negative contact angles.
+
+    The Jones full-circle groove carries reverse thrust (balls on the far side of the groove,
+    ``BearingState.reverse_thrust``); a real angular-contact bearing cannot, so such an
+    equilibrium is not physical (for example the shaft pulled out harder than the preload
+    holds it). Applied to the final result of whichever solution path converged.
+    """
+    for b, st in zip(model.bearings, states):
+        bad = st.reverse_thrust_balls
+        if bad.size == 0:
+            continue
+        ai = np.degrees(st.alpha_inner[bad].min())
+        ao = np.degrees(st.alpha_outer[bad].min())
+        raise ConvergenceError(
+            f"no physical equilibrium: bearing '{b.label}' would carry reverse thrust "
+            f"({bad.size} balls loaded at negative contact angles, most negative "
+            f"alpha_inner = {ai:.1f} deg, alpha_outer = {ao:.1f} deg); raise the preload or "
+            f"reduce the pulling axial load", report.iterations, report.residual,
+            where=f"spindle operating point at {rpm:g} rev/min, preload {preload:g} N, "
+                  f"bearing '{b.label}' (model limitation: the full-circle Jones groove would "
+                  f"carry reverse thrust, a real bearing's low shoulder cannot)")
+
+
+def _rigid_offset_force(spindle, model, preload):
+    """Constant lock force k_lock u0 that gives ``preload`` at standstill (rigid preload)."""
+    cache = model.__dict__.setdefault("_rigid_cache", {})
+    if preload in cache:
+        return cache[preload]
+    from dataclasses import replace
+
+
+    k_lock = spindle.preload.lock_stiffness
+    hyd = replace(spindle, preload=SpringPreload(0.0))
+    op = operating_point(hyd, rpm=0.0, preload=preload)
+    i_s, i_h = model.preload_dofs
+    d0 = op.q[i_s] - op.q[i_h]
+    # lock force on the sleeve k (u0 - d) must equal the hydraulic force at d = d0
+    f0 = k_lock * d0 + model.preload_sign * preload
+    cache[preload] = f0
+    return f0
+
+
+# ---------------------------------------------------------------------------- sweeps
+def _check_rpms(spindle, rpm):
+    r = val.finite_array("rpm", rpm, ndim=1, non_negative=True, increasing=True)
+    if r.size == 0:
+        raise InputError("rpm", "empty", "at least one speed (rev/min)")
+    for v in r:
+        spindle.check_rpm(v)
+    return r
+
+
+def speed_frf(spindle, rpm, freq_hz, preload=900.0, point="tool_tip", *, loads=None,
+              n_modal=4):
+    """Tool-point receptance matrices at a list of speeds, with bearings updated per speed.
+
+    Parameters
+    ----------
+    spindle : Spindle
+        The spindle (with a tool for ``point="tool_tip"``).
+    rpm : array_like
+        Speeds (rev/min), >= 0, strictly increasing. Each speed's static solution is
+        warm-started from the previous one.
+    freq_hz : array_like
+        Frequencies (Hz), >= 0, strictly increasing.
+    preload : float
+        Preload (N), > 0.
+    point : str
+        Named point (``"tool_tip"`` or ``"nose"`` ...).
+    loads : dict, optional
+        External static loads at every speed (see :func:`operating_point`).
+    n_modal : int
+        Number of dominant lateral mode pairs in the modal model per speed (chosen at the
+        first speed among the pairs below ``max(freq_hz)`` by their peak receptance at
+        ``point``, then the same pairs at every speed); each pair gives four real modes
+        (backward and forward whirl, each in x and in y), so every ``ModalModel`` has
+        ``4 * n_modal`` modes (fewer if fewer pairs lie in the band).
+
+    Returns
+    -------
+    spindle_dyn.SpeedDependentFRF
+        ``values[i, :, a, b]`` with a, b = 0 for the stability x (feed) = spindle y and
+        1 for the stability y = spindle z; ``modal`` holds one ModalModel per speed.
+    """
+
+    r = _check_rpms(spindle, rpm)
+    f = val.finite_array("freq_hz", freq_hz, ndim=1, non_negative=True, increasing=True)
+    n_modal = val.positive_int("n_modal", n_modal)
+    spindle.model().point_dofs(point)
+    values = np.empty((r.size, f.size, 2, 2), dtype=complex)
+    modal = []
+    op = None
+    selection = None
+    for i, rr in enumerate(r):
+        op = operating_point(spindle, rpm=float(rr), preload=preload, loads=loads, guess=op)
+        lin = op.linear()
+        values[i] = lin.receptance_matrix(f, point)
+        mm, selection = lin.tool_modal_model(point, n_pairs=n_modal, selection=selection,
+                                             max_freq_hz=float(f[-1]) if f[-1] > 0 else None)
+        modal.append(mm)
+    return SpeedDependentFRF(rpm=r, freq_hz=f, values=values, modal=tuple(modal), point=point)
+
+
+def campbell(spindle, rpm, preload=900.0, n=8, *, loads=None, kind="all", n_extra=4):
+    """Campbell diagram with the bearing stiffness updated at every speed.
+
+    Parameters
+    ----------
+    spindle : Spindle
+    rpm : array_like
+        Speeds (rev/min), strictly increasing; each static solution is warm-started from the
+        previous speed.
+    preload : float
+        Preload (N).
+    n : int
+        Number of tracked branches (the lowest elastic modes at the first speed).
+    loads : dict, optional
+        External static loads.
+    kind : {'all', 'lateral', 'axial'}
+        Which modes to track.
+    n_extra : int
+        Extra candidate modes per speed for the matching.
+
+    Returns
+    -------
+    spindle_dyn.rotor.campbell.CampbellResult
+        Branches tracked by the mass-weighted MAC of the complex shapes with an optimal
+        assignment (the rotor core's :func:`spindle_dyn.rotor.campbell.track`).
+    """
+
+    r = _check_rpms(spindle, rpm)
+    n = val.positive_int("n", n)
+    n_extra = val.positive_int("n_extra", n_extra, minimum=0)
+    op = None
+    ns = r.size
+    freq = np.empty((ns, n))
+    zeta = np.empty((ns, n))
+    whirl = np.empty((ns, n), dtype=object)
+    mac = np.ones((ns, n))
+    shapes = None
+    M = spindle.model().M
+    for i, rr in enumerate(r):
+        op = operating_point(spindle, rpm=float(rr), preload=preload, loads=loads, guess=op)
+        lin = op.linear()
+        m = lin.modes(n=min(n + n_extra, lin.n_available(kind)), kind=kind)
+        if m.n_modes < n:
+            raise InputError("n", n, f"<= {m.n_modes} ({kind} modes available)")
+        if shapes is None:
+            shapes = np.empty((ns, n, m.shapes.shape[1]), dtype=complex)
+            idx = np.arange(n)
+        else:
+            idx, mac[i] = track(shapes[i - 1], freq[i - 1], m.shapes, m.freq_hz, M)
+        freq[i], zeta[i], whirl[i], shapes[i] = (m.freq_hz[idx], m.damping_ratio[idx],
+                                                 m.whirl[idx], m.shapes[idx])
+    return CampbellResult(rpm=r, freq_hz=freq, damping_ratio=zeta, whirl=whirl, mac=mac,
+                          shapes=shapes)
+
+
+def _stiffness_column(args):
+    """One preload's speed sweep for :func:`stiffness_map` (a pure function of its args)."""
+    import pandas as pd
+
+    spindle, pv, r, bearing = args
+    frames = []
+    op = None
+    for rr in r:
+        op = operating_point(spindle, rpm=float(rr), preload=float(pv), guess=op)
+        df = op.bearings.copy()
+        if bearing is not None:
+            df = df[df["bearing"] == bearing]
+        df.insert(0, "rpm", float(rr))
+        df.insert(0, "preload", float(pv))
+        frames.append(df)
+    return pd.concat(frames, ignore_index=True)
+
+
+def stiffness_map(spindle, preload, rpm, *, bearing=None, executor=None):
+    """Bearing stiffness over a grid of preloads x speeds (each speed warm-started).
+
+    Parameters
+    ----------
+    spindle : Spindle
+    preload : array_like
+        Preloads (N), > 0.
+    rpm : array_like
+        Speeds (rev/min), strictly increasing.
+    bearing : str, optional
+        Row label of one bearing (``"front-1"``); default all bearings.
+    executor : concurrent.futures.Executor, optional
+        Runs the preloads in parallel (``executor.map``); each preload's speeds stay
+        sequential (warm starts). Same results as without.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per (preload, rpm, bearing): k_axial, k_radial (N/m), k_tilt (N m/rad),
+        alpha_inner, alpha_outer (rad), axial_load (N), max_ball_load (N), ...
+    """
+    import pandas as pd
+
+    p = val.finite_array("preload", preload, ndim=1, positive=True)
+    r = _check_rpms(spindle, rpm)
+    if bearing is not None:
+        labels = [b.label for b in spindle.model().bearings]
+        if bearing not in labels:
+            raise InputError("bearing", bearing, "one of " + ", ".join(labels))
+    tasks = [(spindle, float(pv), r, bearing) for pv in p]
+    cols = list(executor.map(_stiffness_column, tasks)) if executor is not None else \
+        [_stiffness_column(t) for t in tasks]
+    return pd.concat(cols, ignore_index=True)
