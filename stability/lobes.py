@@ -586,7 +586,7 @@ def critical_depth(dyn, cut, rpm: float = 15000.0, method: str = "sd", depth_max
     """
     rpm = val.positive("rpm", rpm)
     lob = lobes(dyn, cut, [rpm], method=method, depth_max=depth_max, steps=steps, rtol=rtol, **kwargs)
-    return float(lob.depth[0])
+    return float(lob.axial_depth[0])
 
 
 def stability_map(dyn, cut, rpm, depth, method: str = "sd", steps: int | None = None,

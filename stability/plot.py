@@ -10,12 +10,14 @@ from chatterkit.plotting import axes as _ax
 
 
 def plot_lobes(lobes, ax=None, label=None, show_kind=True, **kwargs):
-    """Stability lobes: limiting depth (mm) against spindle speed (rpm).
+    """Stability lobes: limiting axial depth (mm) against spindle speed (rpm).
 
     Parameters
     ----------
     lobes : stability.Lobes
+        The lobes (``rpm``, ``axial_depth``, ``kind``, ``crossings``).
     ax : matplotlib Axes, optional
+        Created when omitted.
     label : str, optional
         Legend label (default the method name).
     show_kind : bool
@@ -29,7 +31,7 @@ def plot_lobes(lobes, ax=None, label=None, show_kind=True, **kwargs):
     list of matplotlib artists
     """
     ax = _ax(ax)
-    depth_mm = np.where(np.isfinite(lobes.depth), lobes.depth * 1e3, np.nan)
+    depth_mm = np.where(np.isfinite(lobes.axial_depth), lobes.axial_depth * 1e3, np.nan)
     artists = ax.plot(lobes.rpm, depth_mm, label=label or lobes.method, **kwargs)
     if show_kind:
         flip = lobes.kind == "flip"
@@ -51,7 +53,9 @@ def plot_map(smap, ax=None, levels=20, **kwargs):
     Parameters
     ----------
     smap : stability.StabilityMap
+        The map (``rpm``, ``axial_depth``, ``spectral_radius``).
     ax : matplotlib Axes, optional
+        Created when omitted.
     levels : int
         Number of filled contour levels.
     **kwargs
@@ -62,7 +66,7 @@ def plot_map(smap, ax=None, levels=20, **kwargs):
     list of matplotlib artists
     """
     ax = _ax(ax)
-    r, a = np.meshgrid(smap.rpm, smap.depth * 1e3, indexing="ij")
+    r, a = np.meshgrid(smap.rpm, smap.axial_depth * 1e3, indexing="ij")
     rho = np.clip(smap.spectral_radius, 0.0, 2.0)
     cf = ax.contourf(r, a, rho, levels=levels, **kwargs)
     cs = ax.contour(r, a, smap.spectral_radius, levels=[1.0], colors="k")

@@ -1,20 +1,222 @@
-"""Result types of the stability analyses: :class:`Lobes` and :class:`StabilityMap`.
+"""Result types of the stability analyses (:class:`Lobes`, :class:`StabilityMap`), and the
+naming rule every result of :mod:`stability` follows.
 
 The lobe methods (:mod:`stability.zoa`, :mod:`stability.sd`, :mod:`stability.fd`, the analytic
 :mod:`stability.orthogonal`) and the dispatcher (:mod:`stability.lobes`) all return these, and
 import them from here rather than from each other.
+
+Names
+-----
+One name per quantity across :class:`Lobes`, :class:`StabilityMap`,
+:class:`~stability.simulate.MillingResult`, :class:`~stability.simulate.GridResult`,
+:class:`~stability.recommend.Recommendation` and :class:`~stability.recommend.MachineLimits`
+(house style: SI units unsuffixed, other units in the name: ``rpm``, ``freq_hz``, ``_deg``,
+``power_w``, ``torque_nm``, ``mrr_cm3_min``):
+
+- Spindle speed ``rpm`` (rev/min).
+- Axial depth ``axial_depth``, radial depth ``radial_depth`` (m): as attributes, arguments,
+  frame columns and dict keys. Where one table holds several axial depths, the plain
+  ``axial_depth`` is the depth of cut (for :class:`Lobes`, the depth of the stability boundary
+  at each speed) and the others carry a prefix saying where they come from:
+  ``lobe_axial_depth`` (the lobes at that speed), ``robust_axial_depth`` (the lowest lobe depth
+  in the speed window), ``allowed_axial_depth`` (after every limit), ``check_axial_depth`` (the
+  independent critical-depth check of a recommendation). Every name ending in ``axial_depth``
+  is an axial depth in m.
+- Ratios of depths keep ``depth_`` in front: ``depth_margin``, ``depth_safety_factor``.
+- Chatter frequency ``chatter_freq_hz`` (Hz); at each boundary crossing ``crossing_freq_hz``.
+- The lobe search keeps its own words. ``depth_max`` is the deepest depth a lobe computation
+  examines (m), not a depth of cut: it is the argument of :func:`stability.lobes`,
+  :func:`stability.critical_depth` and the spec key ``[analysis] depth_max``, and a result that
+  records an argument uses the argument's name. ``crossings`` are the boundary crossings at
+  each speed (axial depths, m), with ``crossing_kinds`` and ``crossing_freq_hz``.
+- Function names stay as they are (:func:`stability.critical_depth`,
+  :func:`stability.stability_map`).
+- A ``to_frame()`` column has the name of the attribute or key it comes from. Kept next to
+  them, because files and scripts read them: ``depth_m`` (the axial depth) in the
+  :class:`Lobes`, crossings and :class:`StabilityMap` frames and so in the CSV of
+  ``chatterkit lobes``; deprecated until chatterkit 0.3: ``chatter_frequency`` in the
+  :class:`~stability.simulate.GridResult` frame and the ``summary()`` dict, ``lobe_depth`` and
+  ``sd_critical_depth`` in the :class:`~stability.recommend.Recommendation` frames.
+
+Old names of release 0.1 still answer, with a :class:`DeprecationWarning`, until 0.3
+(:data:`RENAMED` lists them): attributes through :func:`chatterkit.deprecation.renamed_attribute`,
+the result constructors' keywords through :func:`renamed_fields`, dict keys of recommendation
+rows, curves and ``summary()`` through :class:`RenamedKeyDict`, and ``Lobes.is_stable(rpm,
+depth=...)``.
+
+Every result is a frozen dataclass holding numpy arrays, with ``to_frame()`` (pandas) and
+``plot(ax=None)`` returning the matplotlib artists (plotting modules imported lazily; never
+``plt.show()``).
 """
 
 from __future__ import annotations
 
+import functools
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
 from chatterkit import validation as val
+from chatterkit.deprecation import REMOVED_IN, renamed_attribute
 from chatterkit.errors import InputError
 
+#: Renamed names of release 0.1, ``{"Owner.old": "Owner.new"}`` (served until :data:`REMOVED_IN`).
+RENAMED = {
+    "Lobes.depth": "Lobes.axial_depth",
+    "Lobes.is_stable(depth=)": "Lobes.is_stable(axial_depth=)",
+    "StabilityMap.depth": "StabilityMap.axial_depth",
+    "MillingResult.chatter_frequency": "MillingResult.chatter_freq_hz",
+    "MillingResult.summary()['chatter_frequency']": "MillingResult.summary()['chatter_freq_hz']",
+    "GridResult.chatter_frequency": "GridResult.chatter_freq_hz",
+    "Recommendation.rows[i]['lobe_depth']": "Recommendation.rows[i]['lobe_axial_depth']",
+    "Recommendation.rows[i]['sd_critical_depth']": "Recommendation.rows[i]['check_axial_depth']",
+    "Recommendation.curves[i]['lobe_depth']": "Recommendation.curves[i]['lobe_axial_depth']",
+    "Recommendation.curves[i]['robust_depth']": "Recommendation.curves[i]['robust_axial_depth']",
+    "Recommendation.curves[i]['allowed_depth']": "Recommendation.curves[i]['allowed_axial_depth']",
+}
 
+
+def _warn_renamed(old: str, new: str, stacklevel: int = 3) -> None:
+    warnings.warn(f"{old} is deprecated and will be removed in chatterkit {REMOVED_IN}; use {new}",
+                  DeprecationWarning, stacklevel=stacklevel)
+
+
+def renamed_fields(**renamed):
+    """Class decorator for a result dataclass whose fields were renamed.
+
+    Each old name becomes a read-only property that warns and returns the new field
+    (:func:`chatterkit.deprecation.renamed_attribute`), and the constructor takes the old name
+    as a keyword too, with a :class:`DeprecationWarning`. Apply it above ``@dataclass``.
+
+    Parameters
+    ----------
+    **renamed : str
+        ``old_name="new_name"`` for every renamed field.
+
+    Returns
+    -------
+    callable
+        The decorator; it returns the class it is given, changed in place.
+    """
+
+    def decorate(cls):
+        init = cls.__init__
+        owner = cls.__name__
+
+        @functools.wraps(init)
+        def __init__(self, *args, **kwargs):
+            for old, new in renamed.items():
+                if old in kwargs:
+                    if new in kwargs:
+                        raise TypeError(f"{owner}() got both {new!r} and its deprecated name {old!r}")
+                    _warn_renamed(f"{owner}({old}=...)", f"{owner}({new}=...)")
+                    kwargs[new] = kwargs.pop(old)
+            init(self, *args, **kwargs)
+
+        cls.__init__ = __init__
+        for old, new in renamed.items():
+            setattr(cls, old, renamed_attribute(new, old, owner))
+        return cls
+
+    return decorate
+
+
+class RenamedKeyDict(dict):
+    """A dict whose renamed keys still answer ``d[old]``, with a :class:`DeprecationWarning`.
+
+    Only item access falls back (``d[old]``); ``old in d``, ``d.get(old)`` and iteration see the
+    new keys only. Subclasses set :attr:`RENAMED_KEYS` and :attr:`OWNER`.
+
+    Parameters
+    ----------
+    *args, **kwargs
+        As for :class:`dict`.
+    """
+
+    #: Old key to new key.
+    RENAMED_KEYS: dict = {}
+    #: Where the dict comes from, for the warning.
+    OWNER = "dict"
+
+    def __missing__(self, key):
+        new = self.RENAMED_KEYS.get(key)
+        if new is None or new not in self:
+            raise KeyError(key)
+        _warn_renamed(f"{self.OWNER}[{key!r}]", f"{self.OWNER}[{new!r}]")
+        return self[new]
+
+
+def renamed_keyword(value, old_value, new: str, old: str, owner: str):
+    """The value of a renamed keyword argument, warning when the old keyword was used.
+
+    Parameters
+    ----------
+    value : object or None
+        What was passed under the new name (``None``: not passed).
+    old_value : object or None
+        What was passed under the old name (``None``: not passed).
+    new, old : str
+        The two names.
+    owner : str
+        The function, for the messages (``"Lobes.is_stable"``).
+
+    Returns
+    -------
+    object
+        The value passed.
+
+    Raises
+    ------
+    TypeError
+        When both names or neither were given.
+    """
+    if old_value is None:
+        if value is None:
+            raise TypeError(f"{owner}() missing required argument {new!r}")
+        return value
+    if value is not None:
+        raise TypeError(f"{owner}() got both {new!r} and its deprecated name {old!r}")
+    _warn_renamed(f"{owner}({old}=...)", f"{owner}({new}=...)", stacklevel=4)
+    return old_value
+
+
+def lobes_axial_depth(lobes, name: str = "lobes", stacklevel: int = 2):
+    """The ``axial_depth`` array of a :class:`Lobes` or of any object with ``rpm`` and depths.
+
+    Objects that carry the depths as ``depth`` (the name of release 0.1, also used by duck-typed
+    lobes) are read with a :class:`DeprecationWarning`.
+
+    Parameters
+    ----------
+    lobes : Lobes or object
+        Has ``axial_depth`` (m), or the deprecated ``depth``.
+    name : str
+        How the caller names it, for the messages.
+    stacklevel : int
+        Where the DeprecationWarning points, counted from the function calling this one (1:
+        that function, 2: its caller, ...).
+
+    Returns
+    -------
+    values : ndarray
+        The depths as a float array (m).
+    field : str
+        The attribute read (``"<name>.axial_depth"`` or ``"<name>.depth"``), for error messages.
+
+    Raises
+    ------
+    AttributeError
+        When the object has neither attribute.
+    """
+    if hasattr(lobes, "axial_depth"):
+        return np.asarray(lobes.axial_depth, dtype=float), f"{name}.axial_depth"
+    values = lobes.depth
+    _warn_renamed(f"{name}.depth", f"{name}.axial_depth", stacklevel=stacklevel + 2)
+    return np.asarray(values, dtype=float), f"{name}.depth"
+
+
+@renamed_fields(depth="axial_depth")
 @dataclass(frozen=True)
 class Lobes:
     """Stability lobes.
@@ -23,28 +225,29 @@ class Lobes:
     ----------
     rpm : ndarray, shape (n,)
         Spindle speeds (rev/min).
-    depth : ndarray, shape (n,)
+    axial_depth : ndarray, shape (n,)
         Limiting (smallest unstable) axial depth at each speed (m); ``inf`` where the cut is
-        stable up to ``depth_max``.
+        stable up to ``depth_max``. (``depth`` until 0.1, still served with a warning.)
     chatter_freq_hz : ndarray, shape (n,)
         Chatter frequency at the limiting depth (Hz); NaN where there is no boundary.
     kind : ndarray of str, shape (n,)
         'hopf' or 'flip' at the limiting depth ('' where there is no boundary).
     crossings : tuple of ndarray
-        Every boundary crossing up to ``depth_max`` at each speed (m), increasing; the cut is
-        stable below the first, unstable between the first and second, and so on.
+        Every boundary crossing up to ``depth_max`` at each speed (axial depths, m),
+        increasing; the cut is stable below the first, unstable between the first and second,
+        and so on.
     crossing_kinds : tuple of tuple of str
         Kind of each crossing.
     crossing_freq_hz : tuple of ndarray
         Chatter frequency at each crossing (Hz).
     depth_max : float
-        Largest depth examined (m).
+        Largest axial depth examined (m).
     method : str
         'sd', 'fd', 'zoa' or 'orthogonal'.
     """
 
     rpm: np.ndarray
-    depth: np.ndarray
+    axial_depth: np.ndarray
     chatter_freq_hz: np.ndarray
     kind: np.ndarray
     crossings: tuple
@@ -53,22 +256,31 @@ class Lobes:
     depth_max: float
     method: str
 
-    def is_stable(self, rpm, depth):
-        """Whether (rpm, depth) is stable, from the crossings at the nearest computed speed.
+    def is_stable(self, rpm, axial_depth=None, *, depth=None):
+        """Whether (rpm, axial depth) is stable, from the crossings at the nearest computed speed.
 
         Parameters
         ----------
         rpm : float or array_like
             Spindle speed(s) (rev/min), inside the computed range.
-        depth : float or array_like
-            Axial depth(s) of cut (m), in [0, depth_max].
+        axial_depth : float or array_like
+            Axial depth(s) of cut (m), in [0, depth_max]; broadcast against ``rpm``.
+        depth : float or array_like, optional
+            Deprecated name of ``axial_depth`` (removed in 0.3).
 
         Returns
         -------
         bool or ndarray of bool
+            True where the cut is stable.
+
+        Raises
+        ------
+        InputError
+            For speeds outside the computed range or depths outside [0, depth_max].
         """
+        axial_depth = renamed_keyword(axial_depth, depth, "axial_depth", "depth", "Lobes.is_stable")
         r = np.asarray(rpm, dtype=float)
-        a = np.asarray(depth, dtype=float)
+        a = np.asarray(axial_depth, dtype=float)
         r, a = np.broadcast_arrays(r, a)
         if not np.all(np.isfinite(r)) or np.any(r <= 0):
             raise InputError("rpm", rpm, "> 0")
@@ -76,52 +288,87 @@ class Lobes:
         if np.any(r < lo - 1e-9 * hi) or np.any(r > hi * (1 + 1e-9)):
             raise InputError("rpm", rpm, f"[{lo}, {hi}] (the computed speeds)")
         if not np.all(np.isfinite(a)) or np.any(a < 0) or np.any(a > self.depth_max):
-            raise InputError("depth", depth, f"[0, {self.depth_max}] m (the examined depths)")
+            raise InputError("axial_depth", axial_depth,
+                             f"[0, {self.depth_max}] m (the examined depths)")
         idx = np.abs(self.rpm[None, :] - r.ravel()[:, None]).argmin(axis=1)
         out = np.array([np.searchsorted(self.crossings[i], x, side="right") % 2 == 0
                         for i, x in zip(idx, a.ravel())], dtype=bool).reshape(r.shape)
         return bool(out) if out.ndim == 0 else out
 
     def to_frame(self):
-        """pandas DataFrame: rpm, depth_m, chatter_freq_hz, kind, n_crossings."""
+        """The lobes as a pandas DataFrame, one row per speed.
+
+        Returns
+        -------
+        pandas.DataFrame
+            Columns ``rpm`` (rev/min), ``depth_m`` (the limiting axial depth, m; the column of
+            release 0.1, kept for the CSV files of ``chatterkit lobes``), ``chatter_freq_hz``
+            (Hz), ``kind``, ``n_crossings`` (number of boundary crossings up to
+            ``depth_max``) and ``axial_depth`` (m, equal to ``depth_m``).
+        """
         import pandas as pd
 
-        return pd.DataFrame({"rpm": self.rpm, "depth_m": self.depth,
+        return pd.DataFrame({"rpm": self.rpm, "depth_m": self.axial_depth,
                              "chatter_freq_hz": self.chatter_freq_hz, "kind": self.kind,
-                             "n_crossings": [c.size for c in self.crossings]})
+                             "n_crossings": [c.size for c in self.crossings],
+                             "axial_depth": self.axial_depth})
 
     def crossings_frame(self):
-        """pandas DataFrame with one row per crossing: rpm, depth_m, kind, chatter_freq_hz."""
+        """Every boundary crossing as a pandas DataFrame, one row per crossing.
+
+        Returns
+        -------
+        pandas.DataFrame
+            Columns ``rpm`` (rev/min), ``depth_m`` (axial depth of the crossing, m; as in
+            release 0.1), ``kind``, ``chatter_freq_hz`` (Hz) and ``axial_depth`` (m, equal to
+            ``depth_m``).
+        """
         import pandas as pd
 
-        rows = [(r, d, k, f) for r, ds, ks, fs in zip(self.rpm, self.crossings, self.crossing_kinds,
-                                                     self.crossing_freq_hz)
+        rows = [(r, d, k, f, d) for r, ds, ks, fs in zip(self.rpm, self.crossings,
+                                                        self.crossing_kinds, self.crossing_freq_hz)
                 for d, k, f in zip(ds, ks, fs)]
-        return pd.DataFrame(rows, columns=["rpm", "depth_m", "kind", "chatter_freq_hz"])
+        return pd.DataFrame(rows, columns=["rpm", "depth_m", "kind", "chatter_freq_hz", "axial_depth"])
 
     def plot(self, ax=None, **kwargs):
-        """Plot the lobes (depth in mm against rpm); see :func:`stability.plot.plot_lobes`."""
+        """Plot the lobes (axial depth in mm against rpm); see :func:`stability.plot.plot_lobes`.
+
+        Parameters
+        ----------
+        ax : matplotlib Axes, optional
+            Created when omitted.
+        **kwargs
+            Passed to :func:`stability.plot.plot_lobes` (``label``, ``show_kind``, line
+            properties).
+
+        Returns
+        -------
+        list of matplotlib artists
+        """
         from stability.plot import plot_lobes
 
         return plot_lobes(self, ax=ax, **kwargs)
 
 
+@renamed_fields(depth="axial_depth")
 @dataclass(frozen=True)
 class StabilityMap:
-    """Spectral radius of the period map on an (rpm, depth) grid.
+    """Spectral radius of the period map on an (rpm, axial depth) grid.
 
     Attributes
     ----------
     rpm : ndarray, shape (n_rpm,)
-    depth : ndarray, shape (n_depth,)
-        Axial depths (m).
+        Spindle speeds (rev/min).
+    axial_depth : ndarray, shape (n_depth,)
+        Axial depths (m). (``depth`` until 0.1, still served with a warning.)
     spectral_radius : ndarray, shape (n_rpm, n_depth)
         rho (dimensionless); < 1 is stable.
     method : str
+        'sd' or 'fd'.
     """
 
     rpm: np.ndarray
-    depth: np.ndarray
+    axial_depth: np.ndarray
     spectral_radius: np.ndarray
     method: str
 
@@ -131,24 +378,58 @@ class StabilityMap:
         return self.spectral_radius < 1.0
 
     def to_frame(self):
-        """Long-format pandas DataFrame: rpm, depth_m, spectral_radius, stable."""
+        """The map as a long-format pandas DataFrame, one row per grid point.
+
+        Returns
+        -------
+        pandas.DataFrame
+            Columns ``rpm`` (rev/min), ``depth_m`` (the axial depth, m; named as in the
+            :class:`Lobes` frame), ``spectral_radius`` and ``stable`` (bool).
+        """
         import pandas as pd
 
-        r, a = np.meshgrid(self.rpm, self.depth, indexing="ij")
+        r, a = np.meshgrid(self.rpm, self.axial_depth, indexing="ij")
         return pd.DataFrame({"rpm": r.ravel(), "depth_m": a.ravel(),
                              "spectral_radius": self.spectral_radius.ravel(),
                              "stable": self.stable.ravel()})
 
     def plot(self, ax=None, **kwargs):
-        """Contour plot of rho with the rho = 1 boundary; see :func:`stability.plot.plot_map`."""
+        """Contour plot of rho with the rho = 1 boundary; see :func:`stability.plot.plot_map`.
+
+        Parameters
+        ----------
+        ax : matplotlib Axes, optional
+            Created when omitted.
+        **kwargs
+            Passed to :func:`stability.plot.plot_map` (``levels``, contour properties).
+
+        Returns
+        -------
+        list of matplotlib artists
+        """
         from stability.plot import plot_map
 
         return plot_map(self, ax=ax, **kwargs)
 
 
-
 def rpm_array(rpm):
-    """Spindle speeds as a 1-D float array (rev/min), all finite and > 0; InputError otherwise."""
+    """Spindle speeds as a 1-D float array (rev/min), all finite and > 0.
+
+    Parameters
+    ----------
+    rpm : array_like
+        Spindle speeds (rev/min).
+
+    Returns
+    -------
+    ndarray
+        The speeds, float64, 1-D.
+
+    Raises
+    ------
+    InputError
+        For an empty, non-finite or non-positive speed.
+    """
     r = val.finite_array("rpm", rpm, ndim=1)
     if r.size == 0:
         raise InputError("rpm", "empty", "at least one speed")
