@@ -55,6 +55,7 @@ from spindle_dyn.frf.modal_model import ModalModel
 from spindle_dyn.frf.speed_dependent import SpeedDependentFRF
 from stability.cut import Cut
 from stability._simulate_kernels import milling_kernel, milling_loop_numpy
+from stability.results import RenamedKeyDict, renamed_fields
 
 #: Normalised Honeycutt-Schmitz metric above which the once-per-period samples are taken as
 #: not repeating (1% of the vibration peak-to-peak).
@@ -409,7 +410,26 @@ def force_spectrum(forces, dt: float, period_steps: int):
 
 
 # ---------------------------------------------------------------------------------- results
-@dataclass
+class MillingSummary(RenamedKeyDict):
+    """The scalar outcomes of one simulation (:meth:`MillingResult.summary`), a dict.
+
+    Keys ``rpm``, ``axial_depth``, ``chatter``, ``metric``, ``metric_raw``, ``trend``,
+    ``spectral_metric``, ``chatter_freq_hz``, ``fx_ptp``, ``fy_ptp``, ``fz_ptp`` (N),
+    ``x_ptp``, ``y_ptp`` (m), ``surface_location_error`` (m); ``summary["chatter_frequency"]``
+    (release 0.1) still answers, with a DeprecationWarning, until 0.3.
+
+    Parameters
+    ----------
+    *args, **kwargs
+        As for :class:`dict`.
+    """
+
+    RENAMED_KEYS = {"chatter_frequency": "chatter_freq_hz"}
+    OWNER = "MillingResult.summary()"
+
+
+@renamed_fields(chatter_frequency="chatter_freq_hz")
+@dataclass(frozen=True)
 class MillingResult:
     """Time-domain milling simulation of one cut.
 
@@ -442,8 +462,9 @@ class MillingResult:
         Late-to-early ratio of the sample differences (< 1 decaying, ~1 saturated).
     spectral_metric : float
         Non-harmonic fraction of the force power in the analysis window (dimensionless).
-    chatter_frequency : float
+    chatter_freq_hz : float
         Dominant non-harmonic force frequency (Hz); meaningful when ``chatter`` is True.
+        (``chatter_frequency`` until 0.1, still served with a warning.)
     force_peak_to_peak : ndarray (3,)
         Peak-to-peak F_x, F_y, F_z in the analysis window (N).
     displacement_peak_to_peak : ndarray (2,)
@@ -482,7 +503,7 @@ class MillingResult:
     metric_raw: float
     trend: float
     spectral_metric: float
-    chatter_frequency: float
+    chatter_freq_hz: float
     force_peak_to_peak: np.ndarray
     displacement_peak_to_peak: np.ndarray
     surface_location_error: float
@@ -500,9 +521,13 @@ class MillingResult:
     sampling: str = "tooth"
 
     def to_frame(self):
-        """Time histories as a pandas DataFrame.
+        """Time histories as a pandas DataFrame, one row per time step.
 
-        Columns: time (s), fx, fy, fz (N), x, y (m), h0 ... h{N-1} chip thickness per tooth (m).
+        Returns
+        -------
+        pandas.DataFrame
+            Columns ``time`` (s), ``fx``, ``fy``, ``fz`` (force, N), ``x``, ``y``
+            (displacement, m), ``h0`` ... ``h{N-1}`` (chip thickness of each tooth, m).
         """
         import pandas as pd
 
@@ -513,9 +538,17 @@ class MillingResult:
         return pd.DataFrame(data)
 
     def summary(self) -> dict:
-        """Scalar outcomes as a dict (SI units)."""
+        """Scalar outcomes as a dict (SI units).
+
+        Returns
+        -------
+        MillingSummary
+            A dict: ``rpm``, ``axial_depth`` (m), ``chatter``, ``metric``, ``metric_raw``,
+            ``trend``, ``spectral_metric``, ``chatter_freq_hz`` (Hz), ``fx_ptp``, ``fy_ptp``,
+            ``fz_ptp`` (N), ``x_ptp``, ``y_ptp`` (m), ``surface_location_error`` (m).
+        """
         return _summary(self.rpm, self.axial_depth, self.chatter, self.metric, self.metric_raw,
-                        self.trend, self.spectral_metric, self.chatter_frequency,
+                        self.trend, self.spectral_metric, self.chatter_freq_hz,
                         self.force_peak_to_peak, self.displacement_peak_to_peak,
                         self.surface_location_error)
 
@@ -537,12 +570,13 @@ class MillingResult:
 
 
 def _summary(rpm, axial_depth, chatter, metric, metric_raw, trend, spectral, freq, fptp, dptp, sle):
-    return {"rpm": float(rpm), "axial_depth": float(axial_depth), "chatter": bool(chatter),
-            "metric": float(metric), "metric_raw": float(metric_raw), "trend": float(trend),
-            "spectral_metric": float(spectral), "chatter_frequency": float(freq),
-            "fx_ptp": float(fptp[0]), "fy_ptp": float(fptp[1]), "fz_ptp": float(fptp[2]),
-            "x_ptp": float(dptp[0]), "y_ptp": float(dptp[1]),
-            "surface_location_error": float(sle)}
+    return MillingSummary(
+        {"rpm": float(rpm), "axial_depth": float(axial_depth), "chatter": bool(chatter),
+         "metric": float(metric), "metric_raw": float(metric_raw), "trend": float(trend),
+         "spectral_metric": float(spectral), "chatter_freq_hz": float(freq),
+         "fx_ptp": float(fptp[0]), "fy_ptp": float(fptp[1]), "fz_ptp": float(fptp[2]),
+         "x_ptp": float(dptp[0]), "y_ptp": float(dptp[1]),
+         "surface_location_error": float(sle)})
 
 
 def _analyse(setup: _Setup, displacement, forces, wall, threshold: float,
@@ -558,7 +592,7 @@ def _analyse(setup: _Setup, displacement, forces, wall, threshold: float,
     energy = float(np.sum((n_w * fw[:2].mean(axis=1)) ** 2) + 2.0 * power[1:].sum())
     rest = np.where(harmonic, 0.0, power)
     spectral = float(2.0 * rest.sum() / energy) if energy > 0 else 0.0
-    chatter_frequency = float(freq[int(np.argmax(rest))]) if rest.max() > 0 else 0.0
+    chatter_freq_hz = float(freq[int(np.argmax(rest))]) if rest.max() > 0 else 0.0
     fptp = fw.max(axis=1) - fw.min(axis=1)
     dptp = dw.max(axis=1) - dw.min(axis=1)
     # machined wall: one row per pass through the generating bin, per slice
@@ -575,7 +609,7 @@ def _analyse(setup: _Setup, displacement, forces, wall, threshold: float,
     win = np.concatenate(in_window) if in_window else np.array([])
     sle = float(win.mean()) if win.size else float("nan")
     return dict(metric=metric, metric_raw=raw, samples=samples, spectral_metric=spectral,
-                chatter_frequency=chatter_frequency, force_peak_to_peak=fptp,
+                chatter_freq_hz=chatter_freq_hz, force_peak_to_peak=fptp,
                 displacement_peak_to_peak=dptp, surface=surface, surface_x=surface_x,
                 surface_location_error=sle, trend=trend, start=start,
                 chatter=chatter_verdict(metric, spectral, trend, threshold, spectral_threshold))
@@ -680,7 +714,7 @@ def simulate(dynamics, cut, rpm, axial_depth, feed_per_tooth, revolutions=60,
         time=time, forces=forces, displacement=displacement, chip_thickness=chip,
         surface=a["surface"], surface_x=a["surface_x"], surface_z=setup.z.copy(),
         chatter=a["chatter"], metric=a["metric"], metric_raw=a["metric_raw"], trend=a["trend"],
-        spectral_metric=a["spectral_metric"], chatter_frequency=a["chatter_frequency"],
+        spectral_metric=a["spectral_metric"], chatter_freq_hz=a["chatter_freq_hz"],
         force_peak_to_peak=a["force_peak_to_peak"],
         displacement_peak_to_peak=a["displacement_peak_to_peak"],
         surface_location_error=a["surface_location_error"], samples=a["samples"],
@@ -702,9 +736,10 @@ def _grid_row(dynamics, cut, rpm, depths, feed_per_tooth, revolutions, steps_per
     return rows
 
 
-@dataclass
+@renamed_fields(chatter_frequency="chatter_freq_hz")
+@dataclass(frozen=True)
 class GridResult:
-    """Time-domain stability map over an (rpm, depth) grid.
+    """Time-domain stability map over an (rpm, axial depth) grid.
 
     Attributes
     ----------
@@ -718,8 +753,9 @@ class GridResult:
         Normalised periodic-sampling metric.
     spectral_metric : ndarray (n_rpm, n_depth)
         Non-harmonic force power fraction.
-    chatter_frequency : ndarray (n_rpm, n_depth)
-        Dominant non-harmonic force frequency (Hz).
+    chatter_freq_hz : ndarray (n_rpm, n_depth)
+        Dominant non-harmonic force frequency (Hz). (``chatter_frequency`` until 0.1, still
+        served with a warning.)
     force_peak_to_peak : ndarray (n_rpm, n_depth, 3)
         Peak-to-peak forces (N).
     displacement_peak_to_peak : ndarray (n_rpm, n_depth, 2)
@@ -737,7 +773,7 @@ class GridResult:
     chatter: np.ndarray
     metric: np.ndarray
     spectral_metric: np.ndarray
-    chatter_frequency: np.ndarray
+    chatter_freq_hz: np.ndarray
     force_peak_to_peak: np.ndarray
     displacement_peak_to_peak: np.ndarray
     surface_location_error: np.ndarray
@@ -745,8 +781,17 @@ class GridResult:
     revolutions: int
 
     def to_frame(self):
-        """One row per grid point: rpm, axial_depth (m), chatter, metrics, peak-to-peak values,
-        surface location error (SI units)."""
+        """The grid as a long-format pandas DataFrame, one row per grid point.
+
+        Returns
+        -------
+        pandas.DataFrame
+            Columns ``rpm`` (rev/min), ``axial_depth`` (m), ``chatter`` (bool), ``metric``,
+            ``spectral_metric``, ``chatter_freq_hz`` (Hz), ``fx_ptp``, ``fy_ptp`` (N),
+            ``x_ptp``, ``y_ptp`` (m), ``surface_location_error`` (m), and
+            ``chatter_frequency`` (Hz, equal to ``chatter_freq_hz``; the column of release
+            0.1, deprecated, removed in 0.3).
+        """
         import pandas as pd
 
         i, j = np.meshgrid(np.arange(self.rpm.size), np.arange(self.axial_depth.size), indexing="ij")
@@ -755,14 +800,21 @@ class GridResult:
             "rpm": self.rpm[i], "axial_depth": self.axial_depth[j],
             "chatter": self.chatter[i, j], "metric": self.metric[i, j],
             "spectral_metric": self.spectral_metric[i, j],
-            "chatter_frequency": self.chatter_frequency[i, j],
+            "chatter_freq_hz": self.chatter_freq_hz[i, j],
             "fx_ptp": self.force_peak_to_peak[i, j, 0], "fy_ptp": self.force_peak_to_peak[i, j, 1],
             "x_ptp": self.displacement_peak_to_peak[i, j, 0],
             "y_ptp": self.displacement_peak_to_peak[i, j, 1],
-            "surface_location_error": self.surface_location_error[i, j]})
+            "surface_location_error": self.surface_location_error[i, j],
+            "chatter_frequency": self.chatter_freq_hz[i, j]})
 
     def stability_boundary(self) -> np.ndarray:
-        """Smallest chattering depth at each rpm (m); NaN where no grid depth chatters."""
+        """Smallest chattering axial depth at each rpm.
+
+        Returns
+        -------
+        ndarray, shape (n_rpm,)
+            The first grid depth that chatters (m); NaN where no grid depth chatters.
+        """
         out = np.full(self.rpm.size, np.nan)
         for i in range(self.rpm.size):
             hit = np.nonzero(self.chatter[i])[0]
@@ -860,7 +912,7 @@ def simulate_grid(dynamics, cut, rpm, axial_depth, feed_per_tooth, revolutions=6
     return GridResult(
         rpm=rpms, axial_depth=depths, chatter=get("chatter").astype(bool).reshape(n_r, n_d),
         metric=get("metric"), spectral_metric=get("spectral_metric"),
-        chatter_frequency=get("chatter_frequency"),
+        chatter_freq_hz=get("chatter_freq_hz"),
         force_peak_to_peak=np.stack([get("fx_ptp"), get("fy_ptp"), get("fz_ptp")], axis=-1),
         displacement_peak_to_peak=np.stack([get("x_ptp"), get("y_ptp")], axis=-1),
         surface_location_error=get("surface_location_error"),
