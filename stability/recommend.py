@@ -49,6 +49,7 @@ from spindle_dyn.frf.modal_model import ModalModel
 from spindle_dyn.frf.speed_dependent import SpeedDependentFRF
 from stability.cut import Cut
 from stability.lobes import critical_depth
+from stability.results import RenamedKeyDict, lobes_axial_depth
 from stability.simulate import simulate as _simulate_cut
 
 REASONS = ("lobe pocket", "power-limited", "torque-limited", "depth-limited", "speed-limited")
@@ -244,31 +245,80 @@ def removal_rate_cm3_min(cut, rpm, axial_depth, feed_per_tooth: float):
 # ---------------------------------------------------------------------- result
 _COLUMNS = ["rank", "rpm", "axial_depth", "radial_depth", "radial_immersion", "feed_per_tooth",
             "feed_mm_min", "mrr_cm3_min", "power_w", "torque_nm", "power_fraction",
-            "torque_fraction", "lobe_depth", "depth_margin", "speed_margin_rpm", "reason",
-            "cutting_speed_m_min", "sd_critical_depth", "time_domain", "chatter_metric"]
+            "torque_fraction", "lobe_axial_depth", "depth_margin", "speed_margin_rpm", "reason",
+            "cutting_speed_m_min", "check_axial_depth", "time_domain", "chatter_metric"]
+#: Frame columns of release 0.1 kept after the others until 0.3: old name -> the column it copies.
+_OLD_COLUMNS = {"lobe_depth": "lobe_axial_depth", "sd_critical_depth": "check_axial_depth"}
 
 
-@dataclass
+class RecommendationRow(RenamedKeyDict):
+    """One operating point of a :class:`Recommendation` (or a rejected candidate), a dict.
+
+    Keys as the columns of :meth:`Recommendation.to_frame`. The keys of release 0.1,
+    ``row["lobe_depth"]`` and ``row["sd_critical_depth"]``, still answer, with a
+    DeprecationWarning, until 0.3.
+
+    Parameters
+    ----------
+    *args, **kwargs
+        As for :class:`dict`.
+    """
+
+    RENAMED_KEYS = {"lobe_depth": "lobe_axial_depth", "sd_critical_depth": "check_axial_depth"}
+    OWNER = "Recommendation row"
+
+
+class RecommendationCurve(RenamedKeyDict):
+    """The curves of one radial depth of a :class:`Recommendation`, a dict of arrays.
+
+    Keys ``rpm`` (rev/min), ``lobe_axial_depth`` (critical depth of the lobes, m),
+    ``robust_axial_depth`` (the lowest within the speed window, m), ``allowed_axial_depth``
+    (after every limit, m; NaN outside the usable speeds), ``mrr_cm3_min`` and ``radial_depth``
+    (m). The keys of release 0.1 (``lobe_depth``, ``robust_depth``, ``allowed_depth``) still
+    answer, with a DeprecationWarning, until 0.3.
+
+    Parameters
+    ----------
+    *args, **kwargs
+        As for :class:`dict`.
+    """
+
+    RENAMED_KEYS = {"lobe_depth": "lobe_axial_depth", "robust_depth": "robust_axial_depth",
+                    "allowed_depth": "allowed_axial_depth"}
+    OWNER = "Recommendation curve"
+
+
+def _frame(rows, columns):
+    import pandas as pd
+
+    data = {c: [r.get(c, np.nan) for r in rows] for c in columns}
+    for old, new in _OLD_COLUMNS.items():
+        data[old] = data[new]
+    return pd.DataFrame(data, columns=list(columns) + list(_OLD_COLUMNS))
+
+
+@dataclass(frozen=True)
 class Recommendation:
     """Ranked chatter-free operating points.
 
     Attributes
     ----------
-    rows : list of dict
-        One dict per recommended operating point, best first (see :meth:`to_frame`).
-    rejected : list of dict
-        Candidates dropped, with ``reason`` saying why (for example chatter in the time-domain
-        check).
+    rows : list of RecommendationRow
+        One dict per recommended operating point, best first, keyed as the columns of
+        :meth:`to_frame`.
+    rejected : list of RecommendationRow
+        Candidates dropped, with ``rejected_because`` saying why (for example chatter in the
+        time-domain check).
     limits : MachineLimits
         The limits used.
     cuts : list of stability.Cut
         The cut of each radial depth considered.
     simulations : dict
         ``{rank: MillingResult}`` of the time-domain checks of the recommended rows.
-    curves : list of dict
-        Per radial depth: ``rpm``, ``lobe_depth`` (critical depth, m), ``robust_depth`` (the
-        lowest within the speed window), ``allowed_depth`` (all limits, m) and ``mrr_cm3_min``
-        on the lobe grid, for plotting.
+    curves : list of RecommendationCurve
+        Per radial depth: ``rpm``, ``lobe_axial_depth`` (critical depth, m),
+        ``robust_axial_depth`` (the lowest within the speed window, m), ``allowed_axial_depth``
+        (all limits, m), ``mrr_cm3_min`` and ``radial_depth`` on the lobe grid, for plotting.
     settings : dict
         The settings used (safety factor, speed tolerance, feed per tooth, methods).
     """
@@ -309,27 +359,49 @@ class Recommendation:
     def to_frame(self):
         """Ranked table (pandas DataFrame), one row per recommendation.
 
-        Columns: rank, rpm, axial_depth (m), radial_depth (m), radial_immersion,
-        feed_per_tooth (m), feed_mm_min, mrr_cm3_min, power_w, torque_nm, power_fraction and
-        torque_fraction (of what the spindle can give at that speed), lobe_depth (critical depth
-        at that speed, m), depth_margin (lobe depth over recommended depth), speed_margin_rpm
-        (how far the speed may drift before the recommended depth meets the lobe), reason,
-        cutting_speed_m_min, sd_critical_depth (m, the independent check), time_domain
-        ('stable' or why not run), chatter_metric.
+        Returns
+        -------
+        pandas.DataFrame
+            Columns ``rank``, ``rpm``, ``axial_depth`` (m), ``radial_depth`` (m),
+            ``radial_immersion``, ``feed_per_tooth`` (m), ``feed_mm_min``, ``mrr_cm3_min``,
+            ``power_w``, ``torque_nm``, ``power_fraction`` and ``torque_fraction`` (of what the
+            spindle can give at that speed), ``lobe_axial_depth`` (critical depth of the lobes
+            at that speed, m), ``depth_margin`` (smaller of the lobe and check depths over the
+            recommended depth), ``speed_margin_rpm`` (how far the speed may drift before the
+            recommended depth meets the lobe), ``reason``, ``cutting_speed_m_min``,
+            ``check_axial_depth`` (m, the critical depth of the independent check by
+            ``settings["verify_method"]``; NaN when not run), ``time_domain`` ('stable' or
+            why not run), ``chatter_metric``; then the columns of release 0.1, deprecated and
+            removed in 0.3: ``lobe_depth`` (= ``lobe_axial_depth``) and ``sd_critical_depth``
+            (= ``check_axial_depth``).
         """
-        import pandas as pd
-
-        return pd.DataFrame(self.rows, columns=_COLUMNS)
+        return _frame(self.rows, _COLUMNS)
 
     def rejected_frame(self):
-        """Dropped candidates as a DataFrame (same columns plus why)."""
-        import pandas as pd
+        """Dropped candidates as a pandas DataFrame.
 
-        return pd.DataFrame(self.rejected, columns=_COLUMNS + ["rejected_because"])
+        Returns
+        -------
+        pandas.DataFrame
+            The columns of :meth:`to_frame` (NaN where a candidate was dropped before they
+            were computed) with ``rejected_because`` before the deprecated ones.
+        """
+        return _frame(self.rejected, _COLUMNS + ["rejected_because"])
 
     def plot(self, ax=None):
-        """Allowed depth against speed with the recommendations marked; see
-        :func:`stability.report_plots.plot_recommendation`."""
+        """Allowed axial depth against speed with the recommendations marked.
+
+        See :func:`stability.report_plots.plot_recommendation`.
+
+        Parameters
+        ----------
+        ax : matplotlib Axes, optional
+            Created when omitted; pass a lobes plot's axes to overlay.
+
+        Returns
+        -------
+        list of matplotlib artists
+        """
         from stability.report_plots import plot_recommendation
 
         return plot_recommendation(self, ax=ax)
@@ -339,15 +411,16 @@ class Recommendation:
 def _lobe_arrays(lobes, depth_cap):
     try:
         rpm = val.finite_array("lobes.rpm", lobes.rpm, ndim=1, positive=True, increasing=True)
-        depth = np.asarray(lobes.depth, dtype=float)
+        depth, field = lobes_axial_depth(lobes, "lobes", stacklevel=3)   # recommend's caller
     except AttributeError:
-        raise InputError("lobes", type(lobes).__name__, "a stability.Lobes result (rpm, depth)") from None
+        raise InputError("lobes", type(lobes).__name__,
+                         "a stability.Lobes result (rpm, axial_depth)") from None
     if depth.ndim != 1 or depth.size != rpm.size:
-        raise InputError("lobes.depth", f"array of shape {depth.shape}", f"shape ({rpm.size},)")
+        raise InputError(field, f"array of shape {depth.shape}", f"shape ({rpm.size},)")
     if np.any(np.isnan(depth)):
-        raise InputError("lobes.depth", "NaN", "finite depths or inf (no instability found)")
+        raise InputError(field, "NaN", "finite depths or inf (no instability found)")
     if np.any(depth <= 0):
-        raise InputError("lobes.depth", float(depth.min()), "> 0")
+        raise InputError(field, float(depth.min()), "> 0")
     # no instability found up to the lobe's depth_max: cap at what the lobe says it checked
     dmax = getattr(lobes, "depth_max", None)
     cap = float(dmax) if dmax is not None and np.isfinite(dmax) else depth_cap
@@ -403,9 +476,11 @@ def recommend(lobes, limits: MachineLimits, cut=None, *, dynamics=None, feed_per
     Parameters
     ----------
     lobes : stability.Lobes or sequence of Lobes
-        Stability lobes (``rpm`` in rev/min, ``depth`` the critical axial depth in m; ``inf``
-        where no instability was found up to the lobe's ``depth_max``). A sequence gives lobes
-        for several radial depths, one per entry of ``cut``.
+        Stability lobes (``rpm`` in rev/min, ``axial_depth`` the critical axial depth in m;
+        ``inf`` where no instability was found up to the lobe's ``depth_max``); any object with
+        these two arrays will do (one with ``depth`` instead of ``axial_depth``, as in release
+        0.1, is read with a DeprecationWarning). A sequence gives lobes for several radial
+        depths, one per entry of ``cut``.
     limits : MachineLimits
         Machine, spindle and tool limits.
     cut : stability.Cut or sequence of Cut
@@ -446,8 +521,8 @@ def recommend(lobes, limits: MachineLimits, cut=None, *, dynamics=None, feed_per
     >>> cut = stability.Cut(tool=tooling.EndMill(diameter=0.02, flutes=2),
     ...                     coefficients=tooling.CuttingCoefficients(ktc=6e8, krc=2e8),
     ...                     radial_immersion=0.1)
-    >>> class L:  # any object with rpm and depth arrays
-    ...     rpm = np.linspace(5000.0, 15000.0, 101); depth = 1e-3 * (2 + np.sin(rpm / 500.0))
+    >>> class L:  # any object with rpm and axial_depth arrays
+    ...     rpm = np.linspace(5000.0, 15000.0, 101); axial_depth = 1e-3 * (2 + np.sin(rpm / 500.0))
     >>> rec = recommend(L(), stability.MachineLimits(max_rpm=12000, power_w=5e3), cut,
     ...                 simulate=False, verify_method=None)
     >>> bool(rec.rpm.max() <= 12000)
@@ -493,16 +568,19 @@ def recommend(lobes, limits: MachineLimits, cut=None, *, dynamics=None, feed_per
         a_torque = limits.cutting_torque(rpm) / t_per_a
         a_allowed = np.minimum.reduce([a_stab, a_torque, np.full_like(rpm, a_max)])
         mrr = removal_rate_cm3_min(c, rpm, a_allowed, fz)
-        curves.append({"rpm": rpm, "lobe_depth": depth, "robust_depth": robust,
-                       "allowed_depth": np.where(ok, a_allowed, np.nan),
-                       "mrr_cm3_min": np.where(ok, mrr, np.nan), "radial_depth": ae})
+        curves.append(RecommendationCurve(
+            {"rpm": rpm, "lobe_axial_depth": depth, "robust_axial_depth": robust,
+             "allowed_axial_depth": np.where(ok, a_allowed, np.nan),
+             "mrr_cm3_min": np.where(ok, mrr, np.nan), "radial_depth": ae}))
         if not (r_min <= ae <= r_max * (1 + 1e-12)):
-            rejected.append({"rpm": np.nan, "radial_depth": ae,
-                             "rejected_because": f"radial depth {ae:g} m outside {limits.radial_depth_range}"})
+            rejected.append(RecommendationRow(
+                {"rpm": np.nan, "radial_depth": ae,
+                 "rejected_because": f"radial depth {ae:g} m outside {limits.radial_depth_range}"}))
             continue
         if not np.any(ok):
-            rejected.append({"rpm": np.nan, "radial_depth": ae,
-                             "rejected_because": f"no lobe speed in [{limits.min_rpm:g}, {cap_rpm:g}] rpm"})
+            rejected.append(RecommendationRow(
+                {"rpm": np.nan, "radial_depth": ae,
+                 "rejected_because": f"no lobe speed in [{limits.min_rpm:g}, {cap_rpm:g}] rpm"}))
             continue
         idx_ok = np.nonzero(ok)[0]
         sub = a_stab[idx_ok]
@@ -609,20 +687,22 @@ def _evaluate(c, limits, rpm, depth, robust, i, fz, t_per_a, speed_limited, dept
     return _row(c, limits, n, a, fz, float(depth[i]), reason, _speed_margin(rpm, depth, i, a))
 
 
-def _row(c, limits, n, a, fz, lobe_depth, reason, speed_margin):
+def _row(c, limits, n, a, fz, lobe_axial_depth, reason, speed_margin):
     p, t = cutting_power(c, n, a, fz)
     p_av = float(limits.cutting_power(n))
     t_av = float(limits.cutting_torque(n))
-    return {"rank": 0, "rpm": n, "axial_depth": a, "radial_depth": c.radial_depth,
+    return RecommendationRow({
+            "rank": 0, "rpm": n, "axial_depth": a, "radial_depth": c.radial_depth,
             "radial_immersion": c.radial_immersion, "feed_per_tooth": fz,
             "feed_mm_min": fz * c.tool.flutes * n * 1e3,
             "mrr_cm3_min": float(removal_rate_cm3_min(c, n, a, fz)),
             "power_w": float(p), "torque_nm": float(t),
             "power_fraction": float(p) / p_av if np.isfinite(p_av) and p_av > 0 else 0.0,
             "torque_fraction": float(t) / t_av if np.isfinite(t_av) and t_av > 0 else 0.0,
-            "lobe_depth": lobe_depth, "depth_margin": lobe_depth / a, "speed_margin_rpm": speed_margin,
+            "lobe_axial_depth": lobe_axial_depth, "depth_margin": lobe_axial_depth / a,
+            "speed_margin_rpm": speed_margin,
             "reason": reason, "cutting_speed_m_min": np.pi * c.tool.diameter * n,
-            "sd_critical_depth": np.nan, "time_domain": "not run", "chatter_metric": np.nan}
+            "check_axial_depth": np.nan, "time_domain": "not run", "chatter_metric": np.nan})
 
 
 def _verify_depth(row, dynamics, c, method, sf, tol, limits, fz):
@@ -635,15 +715,15 @@ def _verify_depth(row, dynamics, c, method, sf, tol, limits, fz):
         d = dyn_s if dyn_s is not None else dynamics
         crit.append(float(critical_depth(d, c, rpm=s, method=method)))
     a_crit = min(crit)
-    row["sd_critical_depth"] = a_crit
+    row["check_axial_depth"] = a_crit
     if row["axial_depth"] * sf > a_crit:
         row["axial_depth"] = a_crit / sf
         row["reason"] = "speed-limited" if row["reason"] == "speed-limited" else "lobe pocket"
-        new = _row(c, limits, n, row["axial_depth"], fz, row["lobe_depth"], row["reason"],
+        new = _row(c, limits, n, row["axial_depth"], fz, row["lobe_axial_depth"], row["reason"],
                    row["speed_margin_rpm"])
-        new["sd_critical_depth"] = a_crit
+        new["check_axial_depth"] = a_crit
         row.update(new)
-    row["depth_margin"] = min(row["lobe_depth"], a_crit) / row["axial_depth"]
+    row["depth_margin"] = min(row["lobe_axial_depth"], a_crit) / row["axial_depth"]
 
 
 def _top_rpm(dynamics, n):

@@ -255,9 +255,9 @@ def _recommendation_table(rec):
             "rank": r["rank"], "rpm": f"{r['rpm']:.0f}", "axial depth (mm)": _fmt(r["axial_depth"] * 1e3, 3),
             "radial depth (mm)": _fmt(r["radial_depth"] * 1e3, 3), "feed (mm/min)": f"{r['feed_mm_min']:.0f}",
             "MRR (cm3/min)": _fmt(r["mrr_cm3_min"], 3), "power (kW)": _fmt(r["power_w"] / 1e3, 3),
-            "torque (N m)": _fmt(r["torque_nm"], 3), "lobe depth (mm)": _fmt(r["lobe_depth"] * 1e3, 3),
+            "torque (N m)": _fmt(r["torque_nm"], 3), "lobe depth (mm)": _fmt(r["lobe_axial_depth"] * 1e3, 3),
             "depth margin": _fmt(r["depth_margin"], 3), "speed margin (rpm)": _fmt(r["speed_margin_rpm"], 3),
-            "reason": r["reason"], "sd check (mm)": _fmt(r["sd_critical_depth"] * 1e3, 3),
+            "reason": r["reason"], "sd check (mm)": _fmt(r["check_axial_depth"] * 1e3, 3),
             "time domain": r["time_domain"]})
     return {"columns": cols, "rows": rows, "text_columns": {"reason", "time domain"},
             "highlight_first": True}

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from stability.results import lobes_axial_depth
+
 
 def new_figure(width=7.5, height=3.6, nrows=1, ncols=1, *, left=0.8, right=0.2, bottom=0.5, top=0.3,
                wspace=0.4, hspace=0.35, **kw):
@@ -73,7 +75,8 @@ def plot_lobes(lobes, ax=None, label=None, scale=1e3, **kw):
     Parameters
     ----------
     lobes : stability.Lobes
-        Result with ``rpm``, ``depth`` (m) and optionally ``kind``.
+        Result with ``rpm``, ``axial_depth`` (m) and optionally ``kind`` (an object with
+        ``depth`` instead, as in release 0.1, is read with a DeprecationWarning).
     ax : matplotlib Axes, optional
         Target axes.
     label : str, optional
@@ -89,7 +92,7 @@ def plot_lobes(lobes, ax=None, label=None, scale=1e3, **kw):
     """
     ax = _ax(ax)
     rpm = np.asarray(lobes.rpm, dtype=float)
-    depth = np.asarray(lobes.depth, dtype=float) * scale
+    depth = lobes_axial_depth(lobes)[0] * scale
     arts = ax.plot(rpm, np.where(np.isfinite(depth), depth, np.nan), label=label, **kw)
     kind = getattr(lobes, "kind", None)
     if kind is not None:
@@ -122,7 +125,7 @@ def plot_recommendation(rec, ax=None):
     arts = []
     for cur in rec.curves:
         lab = f"a_e = {cur['radial_depth'] * 1e3:.3g} mm"
-        arts += ax.plot(cur["rpm"], cur["allowed_depth"] * 1e3, lw=1.0, ls="--",
+        arts += ax.plot(cur["rpm"], cur["allowed_axial_depth"] * 1e3, lw=1.0, ls="--",
                         label=f"allowed depth, {lab}")
     if rec.rows:
         arts.append(ax.scatter(rec.rpm, rec.axial_depth * 1e3, marker="o", s=30, zorder=5,
@@ -160,7 +163,8 @@ def figure_lobes(lobes, static_lobes=None, rec=None):
                color="C0", lw=1.4)
     if rec is not None:
         plot_recommendation(rec, ax=ax)
-    finite = [np.asarray(lb.depth)[np.isfinite(lb.depth)] for lb in (lobes, static_lobes) if lb is not None]
+    depths = [lobes_axial_depth(lb)[0] for lb in (lobes, static_lobes) if lb is not None]
+    finite = [d[np.isfinite(d)] for d in depths]
     top = max((float(np.max(f)) for f in finite if f.size), default=1e-3) * 1e3
     ax.set_ylim(0.0, top * 1.05)
     ax.set_xlabel("")
