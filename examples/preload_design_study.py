@@ -49,7 +49,7 @@ for preload in PRELOADS:
     MODE_HZ.append([m.freq_hz[np.argmin(m.stiffness)] for m in (frfs.modal[0], frfs.modal[-1])])
     lob = stability.lobes(frfs, cut, rpm=rpm, method="sd", depth_max=0.04)
     LOBES.append(lob)
-    MIN_DEPTH.append(float(np.min(lob.depth)))
+    MIN_DEPTH.append(float(np.min(lob.axial_depth)))
     rec = stability.recommend(lob, limits, cut, dynamics=frfs, n_best=1, revolutions=20 if FAST else 30)
     BEST.append(rec.best)
 MODE_HZ = np.array(MODE_HZ)

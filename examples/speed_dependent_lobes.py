@@ -38,8 +38,8 @@ frf_standstill = sd.FRFMatrix.from_array(freq_hz, frfs.values[0], label="tool ti
 lobes_static = stability.lobes(frf_standstill, cut, rpm, method="zoa")
 lobes_speed = stability.lobes(frfs, cut, rpm, method="zoa")
 
-depth_static = lobes_static.depth          # m
-depth_speed = lobes_speed.depth            # m
+depth_static = lobes_static.axial_depth    # m
+depth_speed = lobes_speed.axial_depth      # m
 chatter_static_hz = lobes_static.chatter_freq_hz
 chatter_speed_hz = lobes_speed.chatter_freq_hz
 

@@ -36,12 +36,12 @@ cut = stability.Cut(tool=tooling.EndMill(diameter=0.02, flutes=2),
                     radial_immersion=0.1, direction="down")
 LOBES = stability.lobes(dyn, cut, rpm=np.linspace(8000.0, 18000.0, 51 if FAST else 201), method="sd",
                         depth_max=0.02)
-i_peak = int(np.argmax(np.where(np.isfinite(LOBES.depth), LOBES.depth, 0.0)))
+i_peak = int(np.argmax(np.where(np.isfinite(LOBES.axial_depth), LOBES.axial_depth, 0.0)))
 POCKET_RPM = float(LOBES.rpm[i_peak])
 POCKET_DEPTH = float(stability.critical_depth(dyn, cut, rpm=POCKET_RPM, method="sd"))
 # the lowest lobe depth within 25% below the pocket speed: the flank a speed error falls onto
 near = (LOBES.rpm < POCKET_RPM) & (LOBES.rpm > 0.75 * POCKET_RPM)
-i_low = int(np.flatnonzero(near)[np.argmin(LOBES.depth[near])])
+i_low = int(np.flatnonzero(near)[np.argmin(LOBES.axial_depth[near])])
 LOW_RPM = float(LOBES.rpm[i_low])
 
 rec = stability.recommend(LOBES, stability.MachineLimits(max_rpm=18000.0), cut, dynamics=dyn, n_best=1,
@@ -57,7 +57,7 @@ for name, n, a in cases:
     res = stability.simulate(dyn, cut, rpm=n, axial_depth=a, feed_per_tooth=1e-4, revolutions=revolutions)
     CASES.append({"name": name, "rpm": n, "depth": a, "sd_stable": bool(a < a_crit),
                   "chatter": bool(res.chatter), "metric": float(res.metric),
-                  "chatter_frequency": float(getattr(res, "chatter_frequency", np.nan))})
+                  "chatter_frequency": float(res.chatter_freq_hz)})
 AGREE = all(c["sd_stable"] != c["chatter"] for c in CASES)
 SECONDS = time.perf_counter() - _t0
 

@@ -88,7 +88,7 @@ if __name__ == "__main__":
     print(f"time-domain vs sd: {100 * agreement:.1f} % of {points_compared} grid points agree")
     print(f"15000 rpm, 3 mm: chatter={stable_cut.chatter}, SLE={stable_cut.surface_location_error * 1e6:.2f} um, "
           f"Fx p-p={stable_cut.force_peak_to_peak[0]:.1f} N")
-    print(f"15000 rpm, 5 mm: chatter={chatter_cut.chatter}, f_c={chatter_cut.chatter_frequency:.0f} Hz "
+    print(f"15000 rpm, 5 mm: chatter={chatter_cut.chatter}, f_c={chatter_cut.chatter_freq_hz:.0f} Hz "
           f"(tooth passing {15000 / 60 * 2:.0f} Hz)")
     if len(sys.argv) > 1:
         figure(sys.argv[1])

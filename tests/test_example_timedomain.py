@@ -29,7 +29,7 @@ def test_stable_and_chattering_cuts(example):
     assert not s.chatter and c.chatter
     # 15000 rpm lies on a flip lobe: chatter at odd multiples of half the tooth frequency
     f_tooth = 15000.0 / 60 * 2
-    assert (c.chatter_frequency / f_tooth) % 1.0 == pytest.approx(0.5, abs=0.01)
+    assert (c.chatter_freq_hz / f_tooth) % 1.0 == pytest.approx(0.5, abs=0.01)
     # down milling, 1-DOF in x: the wall (generated at phi = pi) moves with y only, which is 0
     assert abs(s.surface_location_error) < 1e-12
 

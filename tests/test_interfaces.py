@@ -599,14 +599,14 @@ def test_issue5_interface_lobes(is_case):
     rpm = np.linspace(5000, 25000, 400)
     lob = stability.lobes(dyn, cut, rpm=rpm, method="sd")
     np.testing.assert_allclose(lob.rpm, rpm)
-    assert lob.depth.shape == (400,)
-    assert np.all(np.isfinite(lob.depth)) and np.all(lob.depth > 0)
+    assert lob.axial_depth.shape == (400,)
+    assert np.all(np.isfinite(lob.axial_depth)) and np.all(lob.axial_depth > 0)
     # the lobes agree with critical_depth at the same speeds
     for i in (0, 123, 250, 399):
         a = stability.critical_depth(dyn, cut, rpm=float(lob.rpm[i]), method="sd")
-        assert lob.depth[i] == pytest.approx(a, rel=2e-3)
+        assert lob.axial_depth[i] == pytest.approx(a, rel=2e-3)
     # 5,000-25,000 rpm at a_e/D = 0.1: minimum around 0.8 mm (18,000 rpm flip lobe, 0.816 mm)
-    assert 0.7e-3 < lob.depth.min() < 0.85e-3
+    assert 0.7e-3 < lob.axial_depth.min() < 0.85e-3
     assert lob.is_stable(15000.0, 3e-3) and not lob.is_stable(15000.0, 6e-3)
     df = lob.to_frame()
     assert len(df) >= 400 and "rpm" in df.columns
@@ -624,7 +624,7 @@ def test_issue5_flip_lobes_found_by_sd_and_fd_missed_by_zoa(is_case):
         tpf = rpm[1] * 2 / 60.0
         assert (lob.chatter_freq_hz[1] / (tpf / 2)) % 2 == pytest.approx(1.0, abs=1e-6)
     z = stability.lobes(dyn, cut, rpm=rpm, method="zoa")
-    assert z.depth[1] > 1.5 * 4.346e-3 and z.depth[2] > 2 * 0.816e-3
+    assert z.axial_depth[1] > 1.5 * 4.346e-3 and z.axial_depth[2] > 2 * 0.816e-3
 
 
 def test_issue5_constant_speed_dependent_input_gives_constant_lobes(is_case):
@@ -636,7 +636,7 @@ def test_issue5_constant_speed_dependent_input_gives_constant_lobes(is_case):
                                                 freq_hz=np.linspace(1.0, 3000.0, 600))
     a = stability.lobes(dyn, cut, rpm=rpm, method="sd")
     b = stability.lobes(sfrf, cut, rpm=rpm, method="sd")
-    np.testing.assert_array_equal(a.depth, b.depth)
+    np.testing.assert_array_equal(a.axial_depth, b.axial_depth)
 
 
 def test_issue4_to_5_speed_dependent_zoa_lobes(seed):
@@ -649,11 +649,11 @@ def test_issue4_to_5_speed_dependent_zoa_lobes(seed):
                         radial_immersion=0.5, direction="down")
     rpm = np.linspace(6000.0, 15000.0, 46)
     speed = stability.lobes(sfrf, cut, rpm=rpm, method="zoa")
-    assert np.all(np.isfinite(speed.depth)) and np.all(speed.depth > 0)
+    assert np.all(np.isfinite(speed.axial_depth)) and np.all(speed.axial_depth > 0)
     # a 20 mm end mill in a CAT40 spindle, half immersion in aluminium: millimetres
-    assert 1e-3 < speed.depth.min() < 3e-2
+    assert 1e-3 < speed.axial_depth.min() < 3e-2
     frozen = stability.lobes(sfrf.at(0.0), cut, rpm=rpm, method="zoa")
-    assert np.max(np.abs(speed.depth / frozen.depth - 1)) > 0.02
+    assert np.max(np.abs(speed.axial_depth / frozen.axial_depth - 1)) > 0.02
 
 
 def _frf_1dof(f):

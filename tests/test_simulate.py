@@ -295,7 +295,7 @@ def test_1dof_benchmark_grid_agrees_with_stability_lobes_including_islands():
                           method="sd", depth_max=6.5e-3)
     check = stability.lobes(BENCH_1DOF, BENCH_CUT, rpm=list(BENCH_CRITICAL), method="sd",
                             depth_max=6.5e-3)
-    assert np.allclose(check.depth, list(BENCH_CRITICAL.values()), rtol=0.01)
+    assert np.allclose(check.axial_depth, list(BENCH_CRITICAL.values()), rtol=0.01)
     assert check.crossings[5].size == 3                    # the 18000 rpm island
     points = _points_away_from_boundary(lob, np.linspace(0.25e-3, 6e-3, 24))
     assert len(points) > 300
@@ -326,7 +326,7 @@ def test_2dof_slotting_verdicts_agree_with_semi_discretization():
     # the pinned depths against stability.lobes (sd, issue 5) at a coarse 30 steps per period
     lob = stability.lobes(SLOT_2DOF, SLOT_CUT, rpm=list(SLOT_CRITICAL), method="sd", steps=30,
                           depth_max=15e-3)
-    assert np.allclose(lob.depth, list(SLOT_CRITICAL.values()), rtol=0.015)
+    assert np.allclose(lob.axial_depth, list(SLOT_CRITICAL.values()), rtol=0.015)
     assert all(c.size == 1 for c in lob.crossings)
     ratios = [0.3, 0.6, 0.85, 1.15, 1.4, 2.0]
     points = [(rpm, r * a, r > 1) for rpm, a in SLOT_CRITICAL.items() for r in ratios]
@@ -374,7 +374,7 @@ def test_flip_chatter_is_seen_once_per_tooth_and_missed_once_per_revolution():
     res = simulate(BENCH_1DOF, BENCH_CUT, 10000.0, 3e-3, 1e-4, revolutions=60, steps_per_tooth=64)
     assert res.chatter and res.sampling == "tooth"
     f_tooth = 10000.0 / 60 * 2
-    assert np.mod(res.chatter_frequency / f_tooth, 1.0) == pytest.approx(0.5, abs=0.01)
+    assert np.mod(res.chatter_freq_hz / f_tooth, 1.0) == pytest.approx(0.5, abs=0.01)
     per_rev, _, _, _ = periodic_sampling_metric(res.displacement, 2 * 64, res.analysis_start)
     assert res.metric > 0.05 and per_rev < res.threshold
 
@@ -384,7 +384,7 @@ def test_hopf_chatter_frequency_near_the_natural_frequency_and_tool_leaves_cut()
     assert res.chatter
     f_tooth = 6000.0 / 60 * 2
     # the spectrum shows f_c folded by the tooth frequency: f_c = 922-ish Hz +- k f_tooth
-    folded = np.mod(res.chatter_frequency, f_tooth)
+    folded = np.mod(res.chatter_freq_hz, f_tooth)
     candidates = np.mod(np.array([880.0, 922.0, 960.0]), f_tooth)
     assert np.min(np.abs(folded - candidates)) < 0.1 * f_tooth or \
         np.min(np.abs(f_tooth - folded - candidates)) < 0.1 * f_tooth

@@ -30,11 +30,11 @@ def test_constant_speed_dependent_input_gives_exactly_constant_lobes():
     for method in ("sd", "fd"):
         a = stability.lobes(dyn, cut, rpm, method=method, depth_max=6e-3)
         b = stability.lobes(const, cut, rpm, method=method, depth_max=6e-3)
-        assert np.array_equal(a.depth, b.depth) and list(a.kind) == list(b.kind)
+        assert np.array_equal(a.axial_depth, b.axial_depth) and list(a.kind) == list(b.kind)
     frf = dyn.frf(np.linspace(1.0, 3000.0, 6000))
     za = stability.lobes(frf, cut, rpm, method="zoa")
     zb = stability.lobes(stability.SpeedDependentFRF.constant(frf, [0.0, 30000.0]), cut, rpm, method="zoa")
-    assert np.array_equal(za.depth, zb.depth)
+    assert np.array_equal(za.axial_depth, zb.axial_depth)
 
 
 def test_speed_dependent_uses_the_dynamics_of_each_rpm():
@@ -47,7 +47,7 @@ def test_speed_dependent_uses_the_dynamics_of_each_rpm():
                                       modal=(slow, fast))
     cut = _cut()
     lob = stability.lobes(sdf, cut, [5000.0, 15000.0], method="sd", depth_max=6e-3)
-    for r, a in zip(lob.rpm, lob.depth):
+    for r, a in zip(lob.rpm, lob.axial_depth):
         ref = stability.critical_depth(sdf.modal_at(r), cut, rpm=r, method="sd", depth_max=6e-3)
         assert a == pytest.approx(ref, rel=2e-4)
     with pytest.raises(InputError, match="modal"):
@@ -131,11 +131,11 @@ def test_orthogonal_cutting_minimum_depth_and_sd_of_the_delay_equation():
     assert orthogonal_minimum_depth(dyn, kf) == pytest.approx(2 * k * zeta * (1 + zeta) / kf, rel=1e-4)
     rpm = np.linspace(10000.0, 60000.0, 3000)
     lob = orthogonal_lobes(dyn, kf, rpm)
-    assert lob.depth.min() == pytest.approx(orthogonal_minimum_depth(dyn, kf), rel=2e-3)
+    assert lob.axial_depth.min() == pytest.approx(orthogonal_minimum_depth(dyn, kf), rel=2e-3)
     # the autonomous DDE m x'' + c x' + k x = -kf a (x - x(t - T)) by semi-discretization
     mass, damp = dyn.mass[0], dyn.damping[0]
     for r in (12000.0, 30000.0):
-        a_an = orthogonal_lobes(dyn, kf, [r]).depth[0]
+        a_an = orthogonal_lobes(dyn, kf, [r]).axial_depth[0]
         period, steps = 60.0 / r, 400
 
         def rho(a):

@@ -50,12 +50,12 @@ def test_interface_block(bench):
     a = stability.critical_depth(dyn, cut, rpm=15000.0, method="sd")
     assert 4.30e-3 < a < 4.39e-3
     lob = stability.lobes(dyn, cut, rpm=np.linspace(5000, 25000, 40), method="sd")
-    assert lob.rpm.shape == lob.depth.shape == (40,)
-    assert np.all(np.isfinite(lob.depth)) and np.all(lob.depth > 0)
+    assert lob.rpm.shape == lob.axial_depth.shape == (40,)
+    assert np.all(np.isfinite(lob.axial_depth)) and np.all(lob.axial_depth > 0)
     assert set(lob.kind) <= {"hopf", "flip"} and "flip" in set(lob.kind)
     frame = lob.to_frame()
     assert list(frame.columns[:4]) == ["rpm", "depth_m", "chatter_freq_hz", "kind"]
-    assert lob.is_stable(15000.0, 0.5 * lob.depth[np.argmin(abs(lob.rpm - 15000))])
+    assert lob.is_stable(15000.0, 0.5 * lob.axial_depth[np.argmin(abs(lob.rpm - 15000))])
 
 
 def test_kernels_match_numpy_twins(bench):
@@ -110,8 +110,8 @@ def test_zoa_agrees_with_sd_full_slotting_symmetric_2dof():
     rpm = np.linspace(5000.0, 12000.0, 8)
     ls = stability.lobes(dyn, cut, rpm, method="sd", depth_max=2e-3, steps=30)
     lz = stability.lobes(dyn, cut, rpm, method="zoa")
-    assert np.all(np.isfinite(ls.depth))
-    assert np.allclose(lz.depth, ls.depth, rtol=0.05)
+    assert np.all(np.isfinite(ls.axial_depth))
+    assert np.allclose(lz.axial_depth, ls.axial_depth, rtol=0.05)
     assert np.allclose(lz.chatter_freq_hz, ls.chatter_freq_hz, rtol=0.02)
     assert set(ls.kind) == {"hopf"}
 
@@ -123,13 +123,13 @@ def test_low_immersion_flip_lobes_found_by_sd_fd_missed_by_zoa(bench):
     lf = stability.lobes(dyn, cut, rpm, method="fd")
     lz = stability.lobes(dyn, cut, rpm, method="zoa")
     assert list(ls.kind) == list(lf.kind) == ["flip"] * 3
-    assert np.allclose(ls.depth, lf.depth, rtol=0.01)
+    assert np.allclose(ls.axial_depth, lf.axial_depth, rtol=0.01)
     # flip boundary: the chatter frequency is an odd multiple of half the tooth frequency
     tooth_hz = 2 * rpm / 60
     ratio = ls.chatter_freq_hz / (0.5 * tooth_hz)
     assert np.allclose(ratio, np.round(ratio), atol=1e-6) and np.all(np.round(ratio) % 2 == 1)
     assert set(lz.kind) == {"hopf"}
-    assert np.all(lz.depth > 1.2 * ls.depth)
+    assert np.all(lz.axial_depth > 1.2 * ls.axial_depth)
 
 
 # ----------------------------------------------------------------------------- convergence

@@ -91,7 +91,7 @@ def _cmd_lobes(args):
         for cut in spec.cuts():
             lob = pipeline.compute_lobes(dyn, cut, spec.rpm_grid(), method, an["depth_max"], executor, prog,
                                          f"lobes a_e={cut.radial_depth * 1e3:.3g} mm")
-            df = lob.to_frame() if hasattr(lob, "to_frame") else pd.DataFrame({"rpm": lob.rpm, "depth": lob.depth})
+            df = lob.to_frame()
             df.insert(0, "radial_depth", cut.radial_depth)
             frames.append(df)
     finally:
