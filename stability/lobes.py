@@ -600,7 +600,8 @@ def stability_map(dyn, cut, rpm, depth, method: str = "sd", steps: int | None = 
     rpm : array_like
         Spindle speeds (rev/min), > 0.
     depth : array_like
-        Axial depths (m), > 0.
+        Axial depths (m), > 0 (stored as :attr:`StabilityMap.axial_depth`; the argument keeps
+        its 0.1 name, which error messages use).
     method : {'sd', 'fd'}
     steps : int, optional
     sampling : {'average', 'nodal'}

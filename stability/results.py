@@ -30,7 +30,9 @@ One name per quantity across :class:`Lobes`, :class:`StabilityMap`,
   records an argument uses the argument's name. ``crossings`` are the boundary crossings at
   each speed (axial depths, m), with ``crossing_kinds`` and ``crossing_freq_hz``.
 - Function names stay as they are (:func:`stability.critical_depth`,
-  :func:`stability.stability_map`).
+  :func:`stability.stability_map`), and so does the ``depth`` argument of
+  :func:`stability.stability_map` (its error messages name ``depth``); its result stores the
+  grid as ``axial_depth``.
 - A ``to_frame()`` column has the name of the attribute or key it comes from. Kept next to
   them, because files and scripts read them: ``depth_m`` (the axial depth) in the
   :class:`Lobes`, crossings and :class:`StabilityMap` frames and so in the CSV of
