@@ -42,9 +42,10 @@ One name per quantity across :class:`Lobes`, :class:`StabilityMap`,
 
 Old names of release 0.1 still answer, with a :class:`DeprecationWarning`, until 0.3
 (:data:`RENAMED` lists them): attributes through :func:`chatterkit.deprecation.renamed_attribute`,
-the result constructors' keywords through :func:`renamed_fields`, dict keys of recommendation
-rows, curves and ``summary()`` through :class:`RenamedKeyDict`, and ``Lobes.is_stable(rpm,
-depth=...)``.
+the constructor keywords of :class:`Lobes`, :class:`StabilityMap` and
+:class:`~stability.simulate.GridResult` through :func:`renamed_fields` (not those of
+``MillingResult``, built once per simulation), the dict keys of recommendation rows, curves and
+``summary()`` through :class:`RenamedKeyDict`, and ``Lobes.is_stable(rpm, depth=...)``.
 
 Every result is a frozen dataclass holding numpy arrays, with ``to_frame()`` (pandas) and
 ``plot(ax=None)`` returning the matplotlib artists (plotting modules imported lazily; never
@@ -84,7 +85,7 @@ def _warn_renamed(old: str, new: str, stacklevel: int = 3) -> None:
                   DeprecationWarning, stacklevel=stacklevel)
 
 
-def renamed_fields(**renamed):
+def renamed_fields(keywords: bool = True, **renamed):
     """Class decorator for a result dataclass whose fields were renamed.
 
     Each old name becomes a read-only property that warns and returns the new field
@@ -93,6 +94,9 @@ def renamed_fields(**renamed):
 
     Parameters
     ----------
+    keywords : bool
+        Also accept the old names as constructor keywords (wraps ``__init__``, about 5 us a
+        call for a class of 28 fields; ``False`` for a result built once per simulation).
     **renamed : str
         ``old_name="new_name"`` for every renamed field.
 
@@ -105,6 +109,10 @@ def renamed_fields(**renamed):
     def decorate(cls):
         init = cls.__init__
         owner = cls.__name__
+        for old, new in renamed.items():
+            setattr(cls, old, renamed_attribute(new, old, owner))
+        if not keywords:
+            return cls
 
         @functools.wraps(init)
         def __init__(self, *args, **kwargs):
@@ -117,8 +125,6 @@ def renamed_fields(**renamed):
             init(self, *args, **kwargs)
 
         cls.__init__ = __init__
-        for old, new in renamed.items():
-            setattr(cls, old, renamed_attribute(new, old, owner))
         return cls
 
     return decorate

@@ -428,7 +428,7 @@ class MillingSummary(RenamedKeyDict):
     OWNER = "MillingResult.summary()"
 
 
-@renamed_fields(chatter_frequency="chatter_freq_hz")
+@renamed_fields(keywords=False, chatter_frequency="chatter_freq_hz")   # built per simulation
 @dataclass(frozen=True)
 class MillingResult:
     """Time-domain milling simulation of one cut.
