@@ -109,7 +109,7 @@ for method in ("sd", "fd"):
     results[method] = (lob, wall, cpu)
     fine = stability.lobes(dyn, cut, ref_speeds, method=method, depth_max=DEPTH_MAX, rtol=1e-9)
     check = stability.lobes(dyn, cut, ref_speeds, method=method, depth_max=DEPTH_MAX, rtol=1e-3)
-    err = np.max(np.abs(check.depth / fine.depth - 1))
+    err = np.max(np.abs(check.axial_depth / fine.axial_depth - 1))
     print(f"  {method}: {wall:6.2f} s wall, {cpu:6.2f} s CPU; {sum(c.size for c in lob.crossings)} "
           f"crossings, {np.sum(lob.kind == 'flip')} flip / {np.sum(lob.kind == 'hopf')} hopf limits; "
           f"max root error at the benchmark speeds {err:.1e}")
@@ -151,7 +151,7 @@ cut4 = stability.Cut(tool=tooling.EndMill(diameter=0.02, flutes=4), coefficients
 stability.lobes(sdf, cut4, rpm[:2], method="sd", depth_max=2e-2)
 ls, wall, cpu = timed(lambda: stability.lobes(sdf, cut4, rpm, method="sd", depth_max=2e-2, rtol=1e-3))
 print(f"2-DOF 4-mode speed-dependent model, {rpm.size} speeds (sd, rtol 0.1 %): {wall:.2f} s wall, "
-      f"{cpu:.2f} s CPU; limits {1e3 * np.nanmin(ls.depth):.3f}-{1e3 * np.nanmax(ls.depth[np.isfinite(ls.depth)]):.3f} mm")
+      f"{cpu:.2f} s CPU; limits {1e3 * np.nanmin(ls.axial_depth):.3f}-{1e3 * np.nanmax(ls.axial_depth[np.isfinite(ls.axial_depth)]):.3f} mm")
 # baseline: the reference engine (dense eigvals of the whole period map at every depth, full
 # depth scan at every speed: KRYLOV_DIM = 0, SCAN_EVERY = 1) on every 10th speed, scaled to all
 # speeds (it needs the same number of evaluations per speed whatever the spacing)
@@ -164,12 +164,12 @@ try:
                                                       rtol=1e-3))
 finally:
     _lobes_mod.KRYLOV_DIM, _lobes_mod.SCAN_EVERY = _saved
-lf = stability.Lobes(ls.rpm[::10], ls.depth[::10], ls.chatter_freq_hz[::10], ls.kind[::10],
+lf = stability.Lobes(ls.rpm[::10], ls.axial_depth[::10], ls.chatter_freq_hz[::10], ls.kind[::10],
                      tuple(ls.crossings[::10]), tuple(ls.crossing_kinds[::10]),
                      tuple(ls.crossing_freq_hz[::10]), ls.depth_max, ls.method)
 scale2 = rpm.size / sub2.size
 print(f"  reference engine (dense eigenvalues) on {sub2.size} speeds: {wall_r:.2f} s wall, {cpu_r:.2f} s CPU "
       f"-> {cpu_r * scale2:.1f} s CPU for {rpm.size} (scaled); ratio reference / current "
       f"{cpu_r * scale2 / cpu:.1f}x (CPU), {wall_r * scale2 / wall:.1f}x (wall); max difference of the "
-      f"limiting depths at those speeds {np.max(np.abs(lf.depth / lb.depth - 1)):.1e}, same crossing counts: "
+      f"limiting depths at those speeds {np.max(np.abs(lf.axial_depth / lb.axial_depth - 1)):.1e}, same crossing counts: "
       f"{[c.size for c in lf.crossings] == [c.size for c in lb.crossings]}")
