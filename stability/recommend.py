@@ -44,12 +44,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from chatterkit import validation as val
+from chatterkit.deprecation import RenamedKeyDict
 from chatterkit.errors import InputError
 from spindle_dyn.frf.modal_model import ModalModel
 from spindle_dyn.frf.speed_dependent import SpeedDependentFRF
 from stability.cut import Cut
 from stability.lobes import critical_depth
-from stability.results import RenamedKeyDict, lobes_axial_depth
+from stability.results import lobes_axial_depth
 from stability.simulate import simulate as _simulate_cut
 
 REASONS = ("lobe pocket", "power-limited", "torque-limited", "depth-limited", "speed-limited")

@@ -43,9 +43,9 @@ One name per quantity across :class:`Lobes`, :class:`StabilityMap`,
 Old names of release 0.1 still answer, with a :class:`DeprecationWarning`, until 0.3
 (:data:`RENAMED` lists them): attributes through :func:`chatterkit.deprecation.renamed_attribute`,
 the constructor keywords of :class:`Lobes`, :class:`StabilityMap` and
-:class:`~stability.simulate.GridResult` through :func:`renamed_fields` (not those of
+:class:`~stability.simulate.GridResult` through :func:`chatterkit.deprecation.renamed_fields` (not those of
 ``MillingResult``, built once per simulation), the dict keys of recommendation rows, curves and
-``summary()`` through :class:`RenamedKeyDict`, and ``Lobes.is_stable(rpm, depth=...)``.
+``summary()`` through :class:`chatterkit.deprecation.RenamedKeyDict`, and ``Lobes.is_stable(rpm, depth=...)``.
 
 Every result is a frozen dataclass holding numpy arrays, with ``to_frame()`` (pandas) and
 ``plot(ax=None)`` returning the matplotlib artists (plotting modules imported lazily; never
@@ -54,14 +54,12 @@ Every result is a frozen dataclass holding numpy arrays, with ``to_frame()`` (pa
 
 from __future__ import annotations
 
-import functools
-import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
 from chatterkit import validation as val
-from chatterkit.deprecation import REMOVED_IN, renamed_attribute
+from chatterkit.deprecation import renamed_fields, renamed_keyword, warn_renamed
 from chatterkit.errors import InputError
 
 #: Renamed names of release 0.1, ``{"Owner.old": "Owner.new"}`` (served until :data:`REMOVED_IN`).
@@ -78,115 +76,6 @@ RENAMED = {
     "Recommendation.curves[i]['robust_depth']": "Recommendation.curves[i]['robust_axial_depth']",
     "Recommendation.curves[i]['allowed_depth']": "Recommendation.curves[i]['allowed_axial_depth']",
 }
-
-
-def _warn_renamed(old: str, new: str, stacklevel: int = 3) -> None:
-    warnings.warn(f"{old} is deprecated and will be removed in chatterkit {REMOVED_IN}; use {new}",
-                  DeprecationWarning, stacklevel=stacklevel)
-
-
-def renamed_fields(keywords: bool = True, **renamed):
-    """Class decorator for a result dataclass whose fields were renamed.
-
-    Each old name becomes a read-only property that warns and returns the new field
-    (:func:`chatterkit.deprecation.renamed_attribute`), and the constructor takes the old name
-    as a keyword too, with a :class:`DeprecationWarning`. Apply it above ``@dataclass``.
-
-    Parameters
-    ----------
-    keywords : bool
-        Also accept the old names as constructor keywords (wraps ``__init__``, about 5 us a
-        call for a class of 28 fields; ``False`` for a result built once per simulation).
-    **renamed : str
-        ``old_name="new_name"`` for every renamed field.
-
-    Returns
-    -------
-    callable
-        The decorator; it returns the class it is given, changed in place.
-    """
-
-    def decorate(cls):
-        init = cls.__init__
-        owner = cls.__name__
-        for old, new in renamed.items():
-            setattr(cls, old, renamed_attribute(new, old, owner))
-        if not keywords:
-            return cls
-
-        @functools.wraps(init)
-        def __init__(self, *args, **kwargs):
-            for old, new in renamed.items():
-                if old in kwargs:
-                    if new in kwargs:
-                        raise TypeError(f"{owner}() got both {new!r} and its deprecated name {old!r}")
-                    _warn_renamed(f"{owner}({old}=...)", f"{owner}({new}=...)")
-                    kwargs[new] = kwargs.pop(old)
-            init(self, *args, **kwargs)
-
-        cls.__init__ = __init__
-        return cls
-
-    return decorate
-
-
-class RenamedKeyDict(dict):
-    """A dict whose renamed keys still answer ``d[old]``, with a :class:`DeprecationWarning`.
-
-    Only item access falls back (``d[old]``); ``old in d``, ``d.get(old)`` and iteration see the
-    new keys only. Subclasses set :attr:`RENAMED_KEYS` and :attr:`OWNER`.
-
-    Parameters
-    ----------
-    *args, **kwargs
-        As for :class:`dict`.
-    """
-
-    #: Old key to new key.
-    RENAMED_KEYS: dict = {}
-    #: Where the dict comes from, for the warning.
-    OWNER = "dict"
-
-    def __missing__(self, key):
-        new = self.RENAMED_KEYS.get(key)
-        if new is None or new not in self:
-            raise KeyError(key)
-        _warn_renamed(f"{self.OWNER}[{key!r}]", f"{self.OWNER}[{new!r}]")
-        return self[new]
-
-
-def renamed_keyword(value, old_value, new: str, old: str, owner: str):
-    """The value of a renamed keyword argument, warning when the old keyword was used.
-
-    Parameters
-    ----------
-    value : object or None
-        What was passed under the new name (``None``: not passed).
-    old_value : object or None
-        What was passed under the old name (``None``: not passed).
-    new, old : str
-        The two names.
-    owner : str
-        The function, for the messages (``"Lobes.is_stable"``).
-
-    Returns
-    -------
-    object
-        The value passed.
-
-    Raises
-    ------
-    TypeError
-        When both names or neither were given.
-    """
-    if old_value is None:
-        if value is None:
-            raise TypeError(f"{owner}() missing required argument {new!r}")
-        return value
-    if value is not None:
-        raise TypeError(f"{owner}() got both {new!r} and its deprecated name {old!r}")
-    _warn_renamed(f"{owner}({old}=...)", f"{owner}({new}=...)", stacklevel=4)
-    return old_value
 
 
 def lobes_axial_depth(lobes, name: str = "lobes", stacklevel: int = 2):
@@ -220,7 +109,7 @@ def lobes_axial_depth(lobes, name: str = "lobes", stacklevel: int = 2):
     if hasattr(lobes, "axial_depth"):
         return np.asarray(lobes.axial_depth, dtype=float), f"{name}.axial_depth"
     values = lobes.depth
-    _warn_renamed(f"{name}.depth", f"{name}.axial_depth", stacklevel=stacklevel + 2)
+    warn_renamed(f"{name}.depth", f"{name}.axial_depth", stacklevel=stacklevel + 2)
     return np.asarray(values, dtype=float), f"{name}.depth"
 
 

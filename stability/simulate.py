@@ -50,12 +50,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from chatterkit import validation as val
+from chatterkit.deprecation import RenamedKeyDict, renamed_fields
 from chatterkit.errors import ChatterkitWarning, InputError
 from spindle_dyn.frf.modal_model import ModalModel
 from spindle_dyn.frf.speed_dependent import SpeedDependentFRF
-from stability.cut import Cut
 from stability._simulate_kernels import milling_kernel, milling_loop_numpy
-from stability.results import RenamedKeyDict, renamed_fields
+from stability.cut import Cut
 
 #: Normalised Honeycutt-Schmitz metric above which the once-per-period samples are taken as
 #: not repeating (1% of the vibration peak-to-peak).
