@@ -50,7 +50,7 @@ FACADES = {
     ("spindle_dyn.spindle.description", "campbell", "spindle_dyn.spindle.sweeps"),
     ("spindle_dyn.spindle.description", "stiffness_map", "spindle_dyn.spindle.sweeps"),
     ("spindle_dyn.spindle.description", "time_history", "spindle_dyn.spindle.time_history"),
-    ("spindle_dyn.rotor.rotor", "receptance", "spindle_dyn.frf.types"),
+    ("spindle_dyn.rotor.rotor", "frf", "spindle_dyn.frf.types"),
     ("spindle_dyn.frf.types", "write", "spindle_dyn.frf.io"),
     # after argument parsing and the BLAS thread setting (light --help, one BLAS thread)
     ("chatterkit.app.cli", "main", "chatterkit.app.commands"),

@@ -86,5 +86,5 @@ def test_plots_return_artists():
     assert x[0] == 0.0 and x[-1] == pytest.approx(1.5) and np.max(np.abs(v)) == pytest.approx(1.0, rel=0.05)
     u = rotor.unbalance_response([1000.0, 2000.0], [(0.5, 1e-4, 0.0)], out=[0.5])
     assert len(u.plot()) == 1
-    assert len(rotor.receptance(1000.0, np.linspace(1, 50, 20), (1.5, "y"), (1.5, "y")).plot()) == 2
+    assert len(rotor.frf(1000.0, np.linspace(1, 50, 20), (1.5, "y"), (1.5, "y")).plot()) == 2
     plt.close("all")

@@ -113,7 +113,7 @@ def test_unbalance_far_above_critical_tends_to_eccentricity():
 
 def test_receptance_object_and_bad_frequencies():
     rotor = damped_friswell()
-    h = rotor.receptance(1000.0, np.linspace(1, 100, 50), (1.5, "y"), (1.5, "y"))
+    h = rotor.frf(1000.0, np.linspace(1, 100, 50), (1.5, "y"), (1.5, "y"))
     assert isinstance(h, sd.FRF) and h.values.shape == (50,)
     with pytest.raises(InputError) as info:
         rotor.frf(1000.0, [-1.0, 2.0], (1.5, "y"), (1.5, "y"))

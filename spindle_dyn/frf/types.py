@@ -6,6 +6,11 @@
   ``xx, xy, yx, yy``, the input of the zero-order stability method.
 
 Forms follow SDyPy SEP 2: receptance H, mobility Y = i omega H, accelerance A = -omega^2 H.
+
+An :class:`FRF` also behaves as its complex ``values`` wherever numpy expects an array
+(``np.abs(h)``, ``h[k]``, ``h.real``, ``h1 - h2``, ``h.argmax()``): the methods that returned
+bare complex arrays until release 0.2 (``Rotor.frf``, ``OperatingPoint.frf``) return an FRF
+now, and the callers that used them as arrays keep working. Operations give plain ndarrays.
 """
 
 from __future__ import annotations
@@ -13,6 +18,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.lib.mixins import NDArrayOperatorsMixin
 
 from chatterkit.errors import InputError
 from chatterkit import validation as val
@@ -28,8 +34,8 @@ def _check_form(form: str) -> str:
     return form
 
 
-@dataclass(frozen=True)
-class FRF:
+@dataclass(frozen=True, eq=False)
+class FRF(NDArrayOperatorsMixin):
     """A single frequency response function.
 
     Parameters
@@ -42,12 +48,35 @@ class FRF:
         Receptance (m/N, default), mobility (m/(s N)) or accelerance (m/(s^2 N)).
     label : str, optional
         Free text (point, direction, test id).
+
+    Notes
+    -----
+    In numpy contexts an FRF is its complex ``values`` (read-only): ``np.asarray(h)``,
+    ufuncs and operators (``np.abs(h)``, ``h1 - h2``, ``2 * h``, ``h == 0``), indexing
+    (``h[k]``, ``h[mask]``), ``len(h)``, iteration, ``shape``, ``dtype``, ``ndim``, ``size``,
+    ``real``, ``imag`` and the other public ndarray methods (``h.argmax()``, ``h.conj()``,
+    ``h.copy()``) all act on ``values`` and return plain ndarrays or scalars. In-place
+    operators rebind the name to a new ndarray (``h *= 2`` makes ``h`` an ndarray). As for an
+    ndarray, ``==`` compares element-wise and an FRF is not hashable; unlike an ndarray, an
+    FRF is always true in a boolean context.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> h = FRF([10.0, 20.0, 30.0], [1e-6, 3e-6j, -1e-6])
+    >>> float(np.abs(h).max()), int(np.abs(h).argmax()), h.shape
+    (3e-06, 1, (3,))
+    >>> type(h - h).__name__
+    'ndarray'
     """
 
     freq_hz: np.ndarray
     values: np.ndarray
     form: str = "receptance"
     label: str = ""
+
+    # element-wise ==, as for the ndarray an FRF stands in for: not hashable
+    __hash__ = None
 
     def __post_init__(self):
         f = val.finite_array("freq_hz", self.freq_hz, ndim=1, non_negative=True, increasing=True)
@@ -59,6 +88,95 @@ class FRF:
             arr = arr.copy()
             arr.setflags(write=False)
             object.__setattr__(self, name, arr)
+
+    # ------------------------------------------------------------------ array protocol
+    def __array__(self, dtype=None, copy=None):
+        """The values as an ndarray (numpy's array protocol, numpy 2 signature).
+
+        Parameters
+        ----------
+        dtype : numpy dtype, optional
+            Requested dtype (a conversion copies).
+        copy : bool, optional
+            True: always a new (writable) array; False: never copy (raises ``ValueError``
+            when a dtype conversion is needed); None: copy only when needed (the read-only
+            ``values`` otherwise).
+
+        Returns
+        -------
+        ndarray
+        """
+        v = self.values
+        if dtype is not None and np.dtype(dtype) != v.dtype:
+            if copy is False:
+                raise ValueError(f"FRF values ({v.dtype}) cannot be given as {np.dtype(dtype)} without a copy")
+            return v.astype(dtype)
+        return v.copy() if copy else v
+
+    def __array_ufunc__(self, ufunc, method, *inputs, **kwargs):
+        """ufuncs act on ``values`` and return plain ndarrays (or scalars)."""
+        if any(isinstance(o, FRF) for o in kwargs.get("out", ())):
+            return NotImplemented                   # values are read-only
+        inputs = tuple(x.values if isinstance(x, FRF) else x for x in inputs)
+        return getattr(ufunc, method)(*inputs, **kwargs)
+
+    def _inplace(self, other):
+        # in-place operators fall back to the binary operator: h += x rebinds h to an ndarray
+        return NotImplemented
+
+    __iadd__ = __isub__ = __imul__ = __imatmul__ = __itruediv__ = __ifloordiv__ = _inplace
+    __imod__ = __ipow__ = __ilshift__ = __irshift__ = __iand__ = __ixor__ = __ior__ = _inplace
+
+    def __len__(self) -> int:
+        """Number of frequencies."""
+        return int(self.values.shape[0])
+
+    def __bool__(self) -> bool:
+        return True
+
+    def __getitem__(self, key):
+        """``values[key]`` (an ndarray or a complex scalar)."""
+        return self.values[key]
+
+    def __iter__(self):
+        """Iterate over ``values``."""
+        return iter(self.values)
+
+    @property
+    def shape(self) -> tuple:
+        """Shape of ``values``: ``(n_freq,)``."""
+        return self.values.shape
+
+    @property
+    def dtype(self):
+        """dtype of ``values`` (complex128)."""
+        return self.values.dtype
+
+    @property
+    def ndim(self) -> int:
+        """Dimensions of ``values`` (1)."""
+        return self.values.ndim
+
+    @property
+    def size(self) -> int:
+        """Number of frequencies."""
+        return self.values.size
+
+    @property
+    def real(self) -> np.ndarray:
+        """Real part of ``values``."""
+        return self.values.real
+
+    @property
+    def imag(self) -> np.ndarray:
+        """Imaginary part of ``values``."""
+        return self.values.imag
+
+    def __getattr__(self, name):
+        # the other public ndarray attributes (argmax, conj, copy, max, ...) act on the values
+        if not name.startswith("_") and hasattr(np.ndarray, name):
+            return getattr(object.__getattribute__(self, "values"), name)
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
 
     @property
     def omega(self) -> np.ndarray:
@@ -75,6 +193,16 @@ class FRF:
 
         Converting to receptance from mobility or accelerance divides by i omega or
         -omega^2, so a point at 0 Hz raises :class:`InputError`.
+
+        Parameters
+        ----------
+        form : {'receptance', 'mobility', 'accelerance'}
+            Target form (m/N, m/(s N), m/(s^2 N)).
+
+        Returns
+        -------
+        FRF
+            ``self`` when the form is already ``form``.
         """
         _check_form(form)
         if form == self.form:
@@ -102,7 +230,14 @@ class FRF:
         write_frf(self, path, **options)
 
     def to_frame(self):
-        """pandas DataFrame with freq_hz, real, imag, magnitude and phase (rad)."""
+        """The FRF as a table.
+
+        Returns
+        -------
+        pandas.DataFrame
+            ``freq_hz`` (Hz), ``real``, ``imag``, ``magnitude`` (units of ``form``) and
+            ``phase`` (rad), one row per frequency.
+        """
         import pandas as pd
 
         return pd.DataFrame({"freq_hz": self.freq_hz, "real": self.values.real,
@@ -110,7 +245,17 @@ class FRF:
                              "phase": np.angle(self.values)})
 
     def plot(self, ax=None):
-        """Plot magnitude and phase; see :func:`spindle_dyn.rotor.plot.plot_frf`."""
+        """Plot magnitude and phase; see :func:`spindle_dyn.frf.plot.plot_frf`.
+
+        Parameters
+        ----------
+        ax : sequence of two matplotlib Axes, optional
+            Axes for magnitude and phase; created when omitted.
+
+        Returns
+        -------
+        list of matplotlib artists
+        """
         from spindle_dyn.frf.plot import plot_frf
 
         return plot_frf(self.freq_hz, self.values, ax=ax, label=self.label, units=self.units)

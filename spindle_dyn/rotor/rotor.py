@@ -14,6 +14,7 @@ import warnings
 import numpy as np
 
 from chatterkit import validation as val
+from chatterkit.deprecation import renamed_attribute
 from chatterkit.errors import ChatterkitWarning, InputError
 from spindle_dyn.rotor import response
 from spindle_dyn.rotor.assembly import Assembly, SystemMatrices
@@ -232,15 +233,18 @@ class Rotor:
         return df
 
     def frf(self, rpm: float, freq_hz, out, inp, *, method: str = "modal", modal_damping=None,
-            n_basis: int | None = None) -> np.ndarray:
-        """Receptance between two node DOFs at one speed.
+            n_basis: int | None = None):
+        """Receptance between two node DOFs at one speed, as an :class:`~spindle_dyn.frf.types.FRF`.
+
+        A documented facade: the rotor layer sits below the FRF type (``spindle_dyn.frf``), so
+        this method imports it when called.
 
         Parameters
         ----------
         rpm : float
             Spindle speed (rev/min), >= 0.
         freq_hz : array_like
-            Frequencies (Hz), finite, >= 0.
+            Frequencies (Hz), finite, >= 0, strictly increasing.
         out, inp : tuple
             ``(x, direction)`` on the first beam or ``(beam, x, direction)``; direction 'x'
             (axial), 'y', 'z', 'theta_y' or 'theta_z'. x (m) must be a node (give it in
@@ -254,27 +258,28 @@ class Rotor:
 
         Returns
         -------
-        ndarray, complex, shape (n_freq,)
-            Receptance (m/N between translations; rad/N, m/(N m), rad/(N m) with rotations).
+        spindle_dyn.frf.types.FRF
+            Receptance (form ``'receptance'``; m/N between translations, rad/N, m/(N m),
+            rad/(N m) with rotations), labelled ``"{out} / {inp} at {rpm} rpm"``. It behaves
+            as its complex values, shape (n_freq,), in numpy (``np.abs(h)``, ``h[k]``,
+            ``h.real``, ``h1 - h2``): the bare array this method returned until release 0.2
+            is ``h.values``.
         """
+        from spindle_dyn.frf.types import FRF
 
         if method not in ("modal", "direct"):
             raise InputError("method", method, "'modal' or 'direct'")
         o = self._point("out", out)
         i = self._point("inp", inp)
-        f = val.finite_array("freq_hz", freq_hz, ndim=1, non_negative=True)
-        fn = response.frf_modal if method == "modal" else response.frf_direct
-        return fn(self.matrices(rpm), f, o, i,
-                  modal_damping=self.modal_damping if modal_damping is None else modal_damping,
-                  n_basis=self.n_basis if n_basis is None else n_basis)
-
-    def receptance(self, rpm: float, freq_hz, out, inp, **kwargs):
-        """:meth:`frf` as a :class:`spindle_dyn.frf.types.FRF` object (receptance, with a label)."""
-        from spindle_dyn.frf.types import FRF
-
         f = val.finite_array("freq_hz", freq_hz, ndim=1, non_negative=True, increasing=True)
-        h = self.frf(rpm, f, out, inp, **kwargs)
+        fn = response.frf_modal if method == "modal" else response.frf_direct
+        h = fn(self.matrices(rpm), f, o, i,
+               modal_damping=self.modal_damping if modal_damping is None else modal_damping,
+               n_basis=self.n_basis if n_basis is None else n_basis)
         return FRF(f, h, "receptance", label=f"{out} / {inp} at {float(rpm):g} rpm")
+
+    #: Deprecated alias of :meth:`frf` (the same FRF), removed in 0.3.
+    receptance = renamed_attribute("frf", "receptance", "Rotor")
 
     def unbalance_response(self, rpm, unbalance, out=None):
         """Steady synchronous response to unbalance at each speed (direct sparse solve).

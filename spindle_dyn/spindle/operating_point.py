@@ -31,6 +31,7 @@ import scipy.sparse.linalg as spla
 from chatterkit import validation as val
 from chatterkit.errors import ChatterkitWarning, InputError
 from spindle_dyn.frf.modal_model import ModalModel
+from spindle_dyn.frf.types import FRF
 from spindle_dyn.rotor import modal
 from spindle_dyn.rotor.assembly import SystemMatrices, rpm_to_omega
 from spindle_dyn.rotor.modal import undamped_basis
@@ -40,6 +41,11 @@ from spindle_dyn.spindle.description import damping_for_mode
 __all__ = ["OperatingPoint", "LinearSpindle"]
 
 _DIRS = {"x": 0, "y": 1, "z": 2, "theta_y": 3, "theta_z": 4}
+
+
+def _direction_label(direction) -> str:
+    """'y' -> 'y'; ('theta_z', 'y') -> 'theta_z/y' (out/in)."""
+    return direction if isinstance(direction, str) else "/".join(direction)
 
 
 def _direction_pair(direction):
@@ -324,7 +330,11 @@ class OperatingPoint:
 
         Returns
         -------
-        ndarray, complex, shape (n_freq,)
+        spindle_dyn.frf.types.FRF
+            Receptance (form ``'receptance'``), labelled ``"{out} / {inp} {direction} at
+            {rpm} rpm"``. It behaves as its complex values, shape (n_freq,), in numpy
+            (``np.abs(h)``, ``h[k]``, ``2 * h``): the bare array this method returned until
+            release 0.2 is ``h.values``.
         """
         return self.linear().frf(freq_hz, out, out if inp is None else inp, direction)
 
@@ -537,11 +547,26 @@ class LinearSpindle:
             res[i] = Po @ np.linalg.solve(A, Pi.T)
         return res
 
-    def frf(self, freq_hz, out, inp, direction="y") -> np.ndarray:
-        """Receptance between named points (see :meth:`OperatingPoint.frf`)."""
+    def frf(self, freq_hz, out, inp, direction="y") -> FRF:
+        """Receptance between named points as an FRF (see :meth:`OperatingPoint.frf`).
+
+        Parameters
+        ----------
+        freq_hz : array_like
+            Frequencies (Hz), >= 0, strictly increasing.
+        out, inp : str
+            Named points.
+        direction : str or pair
+            As for :meth:`OperatingPoint.frf`.
+
+        Returns
+        -------
+        spindle_dyn.frf.types.FRF
+        """
         ko, ki = _direction_pair(direction)
         h = self.receptance(freq_hz, [self._dofs(out, ko)], [self._dofs(inp, ki)])
-        return h[:, 0, 0]
+        label = f"{out} / {inp} {_direction_label(direction)} at {float(self.op.rpm):g} rpm"
+        return FRF(freq_hz, h[:, 0, 0], "receptance", label=label)
 
     def receptance_matrix(self, freq_hz, point="tool_tip") -> np.ndarray:
         """2 x 2 receptance at a point in the stability frame (x = spindle y, y = spindle z).
