@@ -81,11 +81,11 @@ def main():
     print(f"rotor: Friswell 5.9.1, {N_ELEMENTS} elements, {rotor.n_dof} DOFs")
 
     # --- Campbell ---------------------------------------------------------------------------
-    t_camp, camp = best_of(lambda: rotor.campbell_diagram(SPEEDS_RPM, N_MODES, kind="lateral"), label="camp")
+    t_camp, camp = best_of(lambda: rotor.campbell(SPEEDS_RPM, N_MODES, kind="lateral"), label="camp")
     print(f"campbell (reduced basis, default): {N_MODES} lateral modes x {SPEEDS_RPM.size} speeds: "
           f"{t_camp:.3f} s wall, {CPU['camp']:.3f} s CPU ({1e3 * t_camp / SPEEDS_RPM.size:.1f} ms/speed)")
     few = SPEEDS_RPM[::10]
-    t_full, full = best_of(lambda: rotor.campbell_diagram(few, N_MODES, kind="lateral", n_basis=rotor.n_dof), 1)
+    t_full, full = best_of(lambda: rotor.campbell(few, N_MODES, kind="lateral", n_basis=rotor.n_dof), 1)
     per_full = t_full / few.size
     red_few = np.sort(camp.freq_hz[::10], axis=1)
     print(f"campbell (complete basis, before optimising): {1e3 * per_full:.1f} ms/speed "

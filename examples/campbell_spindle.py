@@ -42,7 +42,7 @@ rotor = sd.Rotor(shaft, disks=[holder, pulley], bearings=bearings, gyroscopic=Tr
                  centrifugal=False, modal_damping=0.02)
 
 speeds_rpm = np.linspace(0.0, 30000.0, 31)
-campbell = rotor.campbell_diagram(speeds_rpm, n=6, kind="lateral")
+campbell = rotor.campbell(speeds_rpm, n=6, kind="lateral")
 table = campbell.to_frame()
 critical_speeds = rotor.critical_speeds(speeds_rpm, n=6, whirl="forward", kind="lateral")
 

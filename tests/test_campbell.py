@@ -25,7 +25,7 @@ def overhung_rotor():
 
 def test_tracking_follows_shapes_through_crossings():
     rotor = overhung_rotor()
-    res = rotor.campbell_diagram(np.linspace(0.0, 30000.0, 31), 6, kind="lateral")
+    res = rotor.campbell(np.linspace(0.0, 30000.0, 31), 6, kind="lateral")
     f = res.freq_hz
     # branch 4 (forward conical) rises from ~402 Hz through branches 5 and 6 (~543 Hz)
     assert f[0, 3] < f[0, 4] and f[-1, 3] > f[-1, 5]
@@ -43,13 +43,13 @@ def test_tracking_follows_shapes_through_crossings():
 def test_dataframe_contract_and_executor():
     rotor = friswell_rotor()
     rpm = np.linspace(0.0, 8000.0, 9)
-    df = rotor.campbell(rpm=rpm, n=6)
+    df = rotor.campbell(rpm=rpm, n=6).to_frame()
     assert list(df.columns[:5]) == ["rpm", "mode", "freq_hz", "whirl", "damping_ratio"]
     assert len(df) == 9 * 6 and set(df["mode"]) == set(range(1, 7))
     at4000 = df[df.rpm == 4000.0].sort_values("freq_hz")
     assert (2 * np.pi * at4000.freq_hz.values) == pytest.approx([85.39, 87.80, 251.78, 294.71, 600.18, 827.08], rel=5e-4)
     with ThreadPoolExecutor(2) as ex:
-        par = rotor.campbell(rpm=rpm, n=6, executor=ex)
+        par = rotor.campbell(rpm=rpm, n=6, executor=ex).to_frame()
     assert np.allclose(par.freq_hz.values, df.freq_hz.values, rtol=1e-12)
     # at standstill the degenerate pairs are numbered by their order at the next speed
     assert list(df[df.rpm == 1000.0].whirl) == ["backward", "forward"] * 3
@@ -58,7 +58,7 @@ def test_dataframe_contract_and_executor():
 def test_critical_speeds_interpolated_and_refined():
     rotor = friswell_rotor()
     grid = np.linspace(0.0, 12000.0, 13)
-    res = rotor.campbell_diagram(grid, 6)
+    res = rotor.campbell(grid, 6)
     coarse = res.critical_speeds(order=1.0, whirl="forward")
     fine = rotor.critical_speeds(grid, n=6, whirl="forward")
     assert len(coarse) == len(fine) >= 2
@@ -78,7 +78,7 @@ def test_plots_return_artists():
     import matplotlib.pyplot as plt
 
     rotor = friswell_rotor(modal_damping=0.02)
-    res = rotor.campbell_diagram(np.linspace(0, 6000, 4), 4)
+    res = rotor.campbell(np.linspace(0, 6000, 4), 4)
     assert len(res.plot()) >= 5
     m = rotor.modes(3000.0, 4)
     assert len(m.plot()) == 4

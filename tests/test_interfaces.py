@@ -81,7 +81,7 @@ def test_issue2_interface_block_verbatim():
     assert m.freq_hz.shape == (8,) and np.all(np.diff(m.freq_hz) >= 0)
     assert m.freq_hz[0] > 1.0                       # rigid-body modes are not returned
     assert len(m.whirl) == 8 and len(m.damping_ratio) == 8
-    df = rotor.campbell(rpm=[0.0, 2000.0, 4000.0], n=8)
+    df = rotor.campbell(rpm=[0.0, 2000.0, 4000.0], n=8).to_frame()
     for col in ("rpm", "mode", "freq_hz", "whirl", "damping_ratio"):
         assert col in df.columns
     assert len(df) == 3 * 8

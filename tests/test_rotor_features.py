@@ -81,7 +81,7 @@ def test_tabulated_bearing_interpolates_and_refuses_extrapolation():
         sd.Rotor(shaft, bearings=table).modes(12000.0, 4)
     assert info.value.field == "rpm"
     # Campbell with speed-dependent stiffness recomputes the basis and still tracks
-    df = sd.Rotor(shaft, bearings=table).campbell([0.0, 5000.0, 10000.0], 4)
+    df = sd.Rotor(shaft, bearings=table).campbell([0.0, 5000.0, 10000.0], 4).to_frame()
     assert df[df.rpm == 5000.0].freq_hz.sort_values().values == pytest.approx(np.sort(b.freq_hz), rel=1e-9)
     with pytest.raises(InputError):
         sd.LinearBearing(x=0.0, kyy=[1e6, 2e6, 3e6], rpm=[0.0, 10000.0])

@@ -10,12 +10,14 @@ speed. When the stiffness does not change with speed the undamped basis is compu
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import brentq, linear_sum_assignment
 
 from chatterkit import validation as val
+from chatterkit.deprecation import REMOVED_IN
 from chatterkit.errors import InputError
 from spindle_dyn.rotor.modal import default_basis_size, modes, modes_from_reduced, reduce, undamped_basis
 
@@ -60,6 +62,17 @@ class CampbellResult:
         Correlation with the branch's shape at the previous speed (1 at the first speed).
     shapes : ndarray, complex, shape (n_speeds, n_branches, n_dof)
         Mode shapes of every branch.
+
+    Notes
+    -----
+    ``Rotor.campbell`` returned the long DataFrame of :meth:`to_frame` until release 0.2. For
+    one release the DataFrame access of that frame still works on the result, with a
+    :class:`DeprecationWarning`: ``result["freq_hz"]``, ``result[mask]``, ``len(result)``,
+    iteration and ``in`` over the column names, and the DataFrame attributes the dataclass
+    does not have (``result.loc``, ``.iloc``, ``.columns``, ``.groupby``, ``.sort_values``,
+    ...). Attribute access to the columns ``rpm``, ``freq_hz``, ``whirl``, ``damping_ratio``
+    and ``mac`` gives the (n_speeds, n_branches) arrays of the fields instead: use
+    ``result.to_frame().rpm``.
     """
 
     rpm: np.ndarray
@@ -75,7 +88,14 @@ class CampbellResult:
         return int(self.freq_hz.shape[1])
 
     def to_frame(self):
-        """Long-format DataFrame: rpm, mode (branch, 1-based), freq_hz, whirl, damping_ratio, mac."""
+        """The branches as a long table, one row per (speed, branch).
+
+        Returns
+        -------
+        pandas.DataFrame
+            ``rpm`` (rev/min), ``mode`` (branch, 1-based), ``freq_hz`` (Hz), ``whirl``,
+            ``damping_ratio``, ``mac``.
+        """
         import pandas as pd
 
         ns, nm = self.freq_hz.shape
@@ -121,10 +141,58 @@ class CampbellResult:
         return df.sort_values("rpm").drop(columns="_interval").reset_index(drop=True)
 
     def plot(self, ax=None, orders=(1.0,)):
-        """Campbell diagram; see :func:`spindle_dyn.rotor.plot.plot_campbell`."""
+        """Campbell diagram; see :func:`spindle_dyn.rotor.plot.plot_campbell`.
+
+        Parameters
+        ----------
+        ax : matplotlib Axes, optional
+            Created when omitted.
+        orders : sequence of float
+            Engine orders drawn as lines f = order * rpm / 60.
+
+        Returns
+        -------
+        list of matplotlib artists
+        """
         from spindle_dyn.rotor.plot import plot_campbell
 
         return plot_campbell(self, ax=ax, orders=orders)
+
+    # ---------------------------------------------- deprecated DataFrame access (until 0.3)
+    def _frame(self, what: str):
+        warnings.warn(f"{what} on a CampbellResult (Rotor.campbell returned a DataFrame until 0.2) "
+                      f"is deprecated and will be removed in chatterkit {REMOVED_IN}; use "
+                      f"CampbellResult.to_frame(){what if what.startswith(('.', '[')) else ''}",
+                      DeprecationWarning, stacklevel=3)
+        return self.to_frame()
+
+    def __getitem__(self, key):
+        """Deprecated: ``to_frame()[key]``."""
+        return self._frame("[...]")[key]
+
+    def __len__(self) -> int:
+        """Deprecated: ``len(to_frame())``."""
+        return len(self._frame("len()"))
+
+    def __bool__(self) -> bool:
+        return True
+
+    def __iter__(self):
+        """Deprecated: iterate over the column names of ``to_frame()``."""
+        return iter(self._frame("iteration"))
+
+    def __contains__(self, key) -> bool:
+        """Deprecated: ``key in to_frame()`` (a column name)."""
+        return key in self._frame("'in'")
+
+    def __getattr__(self, name):
+        # DataFrame attributes the dataclass does not have (loc, columns, groupby, ...)
+        if not name.startswith("_"):
+            import pandas as pd
+
+            if hasattr(pd.DataFrame, name):
+                return getattr(self._frame(f".{name}"), name)
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
 
 
 def _equal(a, b) -> bool:

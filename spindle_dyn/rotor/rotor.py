@@ -153,9 +153,9 @@ class Rotor:
                      modal_damping=self.modal_damping if modal_damping is None else modal_damping,
                      n_basis=self.n_basis if n_basis is None else n_basis)
 
-    def campbell_diagram(self, rpm, n: int = 8, *, kind: str = "all", modal_damping=None,
-                         n_basis: int | None = None, executor=None):
-        """Campbell diagram as a :class:`spindle_dyn.rotor.campbell.CampbellResult`.
+    def campbell(self, rpm, n: int = 8, *, kind: str = "all", modal_damping=None,
+                 n_basis: int | None = None, executor=None):
+        """Campbell diagram: the ``n`` lowest modes at the first speed, tracked over ``rpm``.
 
         Parameters
         ----------
@@ -171,19 +171,21 @@ class Rotor:
             Overrides the reduction basis size.
         executor : concurrent.futures.Executor, optional
             Parallel evaluation of the speeds.
+
+        Returns
+        -------
+        spindle_dyn.rotor.campbell.CampbellResult
+            Branches tracked by shape correlation; ``to_frame()`` is the long DataFrame (rpm,
+            mode, freq_hz, whirl, damping_ratio, mac) this method returned until release 0.2
+            (DataFrame access on the result itself still works, deprecated).
         """
 
         return campbell(self.matrices, rpm, n, kind=kind,
                         modal_damping=self.modal_damping if modal_damping is None else modal_damping,
                         n_basis=self.n_basis if n_basis is None else n_basis, executor=executor)
 
-    def campbell(self, rpm, n: int = 8, **kwargs):
-        """Campbell diagram as a DataFrame with columns rpm, mode, freq_hz, whirl, damping_ratio, mac.
-
-        Same parameters as :meth:`campbell_diagram` (``rpm`` in rev/min, ``n`` branches tracked by
-        shape correlation).
-        """
-        return self.campbell_diagram(rpm, n, **kwargs).to_frame()
+    #: Deprecated alias of :meth:`campbell` (the same CampbellResult), removed in 0.3.
+    campbell_diagram = renamed_attribute("campbell", "campbell_diagram", "Rotor")
 
     def critical_speeds(self, rpm, n: int = 8, order: float = 1.0, *, whirl=None, refine: bool = True,
                         kind: str = "all"):
@@ -210,7 +212,7 @@ class Rotor:
             mode, whirl, order, rpm, freq_hz.
         """
 
-        res = self.campbell_diagram(rpm, n, kind=kind)
+        res = self.campbell(rpm, n, kind=kind)
         df = res.critical_speeds(order, whirl=whirl)
         if refine and len(df):
             speeds = res.rpm
