@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from chatterkit.errors import InputError
 from chatterkit.plotting import axes as _axes
 
 
@@ -63,4 +64,76 @@ def plot_fit(freq_hz, measured, fitted, ax=None):
     axes[0].legend()
     axes[1].set_ylabel("phase (deg)")
     axes[1].set_xlabel("frequency (Hz)")
+    return out
+
+
+def plot_frf_matrix(matrix, ax=None, components=("xx", "yy")):
+    """Magnitude and phase of components of a 2 x 2 receptance matrix.
+
+    Parameters
+    ----------
+    matrix : spindle_dyn.frf.types.FRFMatrix
+        The receptance matrix (m/N).
+    ax : sequence of two matplotlib Axes, optional
+        Axes for magnitude and phase; created when omitted.
+    components : sequence of str
+        Components to draw ('xx', 'xy', 'yx', 'yy'), one line each on both axes.
+
+    Returns
+    -------
+    list of matplotlib artists
+    """
+    axes = _axes(ax, 2)
+    out = []
+    for name in components:
+        frf = matrix.component(name)
+        out += plot_frf(frf.freq_hz, frf.values, ax=axes, label=name, units="m/N")
+    axes[0].legend(fontsize="small")
+    return out
+
+
+def plot_speed_frf(sfrf, ax=None, component="yy", kind="lines", rpm=None):
+    """One component of a speed-dependent FRF: magnitude against frequency per speed, or a map.
+
+    Parameters
+    ----------
+    sfrf : spindle_dyn.frf.speed_dependent.SpeedDependentFRF
+        The speed-dependent receptance (m/N).
+    ax : matplotlib Axes, optional
+        Created when omitted.
+    component : {'xx', 'xy', 'yx', 'yy'}
+        Which receptance.
+    kind : {'lines', 'map'}
+        ``'lines'``: |H| (m/N, log scale) against frequency (Hz), one line per computed speed;
+        ``'map'``: log10 |H| as colour over frequency (Hz, x) and speed (rpm, y).
+    rpm : sequence of float, optional
+        With ``kind='lines'``, only the computed speeds closest to these (rev/min); default all.
+
+    Returns
+    -------
+    list of matplotlib artists
+        The lines, or ``[QuadMesh]`` for the map.
+    """
+    if kind not in ("lines", "map"):
+        raise InputError("kind", kind, "'lines' or 'map'")
+    ax = _axes(ax)
+    h = np.abs(sfrf.frf(component))                   # (n_rpm, n_freq), m/N
+    if kind == "map":
+        with np.errstate(divide="ignore"):
+            level = np.log10(np.where(h > 0.0, h, np.nan))
+        mesh = ax.pcolormesh(sfrf.freq_hz, sfrf.rpm, level, shading="nearest")
+        ax.set_xlabel("frequency (Hz)")
+        ax.set_ylabel("speed (rpm)")
+        ax.set_title(f"log10 |H_{component}| (m/N)")
+        return [mesh]
+    if rpm is None:
+        rows = range(sfrf.rpm.size)
+    else:
+        rows = sorted({int(np.argmin(np.abs(sfrf.rpm - float(r)))) for r in np.atleast_1d(rpm)})
+    out = []
+    for i in rows:
+        out += ax.semilogy(sfrf.freq_hz, h[i], label=f"{sfrf.rpm[i]:g} rpm")
+    ax.set_xlabel("frequency (Hz)")
+    ax.set_ylabel(f"|H_{component}| (m/N)")
+    ax.legend(fontsize="small")
     return out

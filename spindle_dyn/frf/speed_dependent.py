@@ -76,6 +76,56 @@ class SpeedDependentFRF:
             raise InputError("dynamics", type(dynamics).__name__, "ModalModel or FRFMatrix")
         return cls(r, f, np.broadcast_to(h, (r.size,) + h.shape).copy(), modal, point)
 
+    def to_frame(self):
+        """The receptances as a long table, one row per (speed, frequency).
+
+        Rows run over the frequencies at the first speed, then at the second, and so on
+        (``values`` flattened in C order over its first two axes). The modal models are not
+        part of the table.
+
+        Returns
+        -------
+        pandas.DataFrame
+            ``rpm`` (rev/min), ``freq_hz`` (Hz), and ``xx_real``, ``xx_imag``, ``xy_real``,
+            ``xy_imag``, ``yx_real``, ``yx_imag``, ``yy_real``, ``yy_imag`` (m/N): the real and
+            imaginary parts of each component H_ab (response in a per unit force in b, the
+            column names of :meth:`FRFMatrix.to_frame`). ``values`` is recovered exactly as
+            ``(frame[f"{c}_real"] + 1j * frame[f"{c}_imag"]).to_numpy().reshape(n_rpm, n_freq)``.
+        """
+        import pandas as pd
+
+        n_rpm, n_freq = self.rpm.size, self.freq_hz.size
+        data = {"rpm": np.repeat(self.rpm, n_freq), "freq_hz": np.tile(self.freq_hz, n_rpm)}
+        for name in COMPONENTS:
+            a, b = ("xy".index(name[0]), "xy".index(name[1]))
+            v = self.values[:, :, a, b].ravel()
+            data[f"{name}_real"] = v.real
+            data[f"{name}_imag"] = v.imag
+        return pd.DataFrame(data)
+
+    def plot(self, ax=None, component: str = "yy", kind: str = "lines", rpm=None):
+        """Plot one component; see :func:`spindle_dyn.frf.plot.plot_speed_frf`.
+
+        Parameters
+        ----------
+        ax : matplotlib Axes, optional
+            Created when omitted.
+        component : {'xx', 'xy', 'yx', 'yy'}
+            Which receptance.
+        kind : {'lines', 'map'}
+            |H| (m/N) against frequency (Hz), one line per speed; or log10 |H| over
+            frequency and speed (rpm).
+        rpm : sequence of float, optional
+            With ``kind='lines'``, only the computed speeds closest to these (rev/min).
+
+        Returns
+        -------
+        list of matplotlib artists
+        """
+        from spindle_dyn.frf.plot import plot_speed_frf
+
+        return plot_speed_frf(self, ax=ax, component=component, kind=kind, rpm=rpm)
+
     def frf(self, component: str = "yy") -> np.ndarray:
         """Receptance of one component ('xx', 'xy', 'yx', 'yy'), shape (n_rpm, n_freq), m/N."""
         if component not in COMPONENTS:

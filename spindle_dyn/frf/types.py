@@ -332,3 +332,21 @@ class FRFMatrix:
             data[f"{name}_real"] = v.real
             data[f"{name}_imag"] = v.imag
         return pd.DataFrame(data)
+
+    def plot(self, ax=None, components=("xx", "yy")):
+        """Magnitude and phase of some components; see :func:`spindle_dyn.frf.plot.plot_frf_matrix`.
+
+        Parameters
+        ----------
+        ax : sequence of two matplotlib Axes, optional
+            Axes for magnitude and phase; created when omitted.
+        components : sequence of str
+            Components to draw ('xx', 'xy', 'yx', 'yy').
+
+        Returns
+        -------
+        list of matplotlib artists
+        """
+        from spindle_dyn.frf.plot import plot_frf_matrix
+
+        return plot_frf_matrix(self, ax=ax, components=components)
