@@ -564,7 +564,7 @@ REVERSE_THRUST_LOAD_FLOOR = 1e-6
 REVERSE_THRUST_ANGLE_TOL = 1e-4
 
 
-@dataclass
+@dataclass(frozen=True)
 class BearingState:
     """State of one bearing at a displacement and speed.
 

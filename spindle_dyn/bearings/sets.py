@@ -370,7 +370,7 @@ class SetState:
         return float(self.states[_orientation(orientation)].loads[0])
 
 
-@dataclass
+@dataclass(frozen=True)
 class SetSweep:
     """Set stiffness, preload and contact angles versus speed or preload.
 

@@ -60,7 +60,7 @@ def _direction_pair(direction):
                                              "'yz' (out y, in z) or ('theta_z', 'y')")
 
 
-@dataclass
+@dataclass(frozen=True)
 class OperatingPoint:
     """Nonlinear static state of a spindle at one speed, preload and load set.
 

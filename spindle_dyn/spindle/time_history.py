@@ -57,7 +57,7 @@ class ImpactForce:
         return np.where((s >= 0.0) & (s <= 1.0), self.peak * np.sin(np.pi * np.clip(s, 0, 1)), 0.0)
 
 
-@dataclass
+@dataclass(frozen=True)
 class TimeHistory:
     """Result of :func:`time_history`.
 
