@@ -33,6 +33,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from chatterkit import validation as val
+from chatterkit.deprecation import renamed_attribute
 from chatterkit.errors import ConvergenceError, InputError
 from spindle_dyn.frf.types import FRF
 from spindle_dyn.frf.modal_model import ModalModel
@@ -63,9 +64,10 @@ class FitResult:
         ||fitted - measured|| / ||measured|| over the band.
     frac : float
         Frequency response assurance criterion |m^H f|^2 / ((m^H m)(f^H f)), 1 is perfect.
-    freq_std_hz, damping_std : ndarray
+    freq_std_hz, damping_ratio_std : ndarray
         Standard errors of the natural frequencies (Hz) and damping ratios from the
-        Jacobian at the optimum (noise estimated from the residual).
+        Jacobian at the optimum (noise estimated from the residual). ``damping_std`` is a
+        deprecated alias of ``damping_ratio_std`` (removed in 0.3).
     iterations : int
         Function evaluations of the nonlinear refinement.
     start : str
@@ -81,12 +83,21 @@ class FitResult:
     relative_error: float
     frac: float
     freq_std_hz: np.ndarray
-    damping_std: np.ndarray
+    damping_ratio_std: np.ndarray
     iterations: int
     start: str
 
+    damping_std = renamed_attribute("damping_ratio_std", "damping_std", "FitResult")
+
     def to_frame(self):
-        """pandas DataFrame: freq_hz, measured and fitted real/imag parts (m/N)."""
+        """The measured and fitted curves as a table.
+
+        Returns
+        -------
+        pandas.DataFrame
+            ``freq_hz`` (Hz), ``measured_real``, ``measured_imag``, ``fitted_real``,
+            ``fitted_imag`` (m/N).
+        """
         import pandas as pd
 
         return pd.DataFrame({"freq_hz": self.freq_hz, "measured_real": self.measured.real,
@@ -94,7 +105,17 @@ class FitResult:
                              "fitted_imag": self.fitted.imag})
 
     def plot(self, ax=None):
-        """Measured and fitted magnitude and phase; see :func:`spindle_dyn.rotor.plot.plot_fit`."""
+        """Measured and fitted magnitude and phase; see :func:`spindle_dyn.frf.plot.plot_fit`.
+
+        Parameters
+        ----------
+        ax : sequence of two matplotlib Axes, optional
+            Axes for magnitude and phase; created when omitted.
+
+        Returns
+        -------
+        list of matplotlib artists
+        """
         from spindle_dyn.frf.plot import plot_fit
 
         return plot_fit(self.freq_hz, self.measured, self.fitted, ax=ax)

@@ -205,3 +205,24 @@ class ModalModel:
         return pd.DataFrame({"freq_hz": self.freq_hz, "damping_ratio": self.damping_ratio,
                              "stiffness": self.stiffness, "mass": self.mass,
                              "phi_x": self.shapes[:, 0], "phi_y": self.shapes[:, 1]})
+
+    def plot(self, ax=None, freq_hz=None, components=("xx", "yy")):
+        """Magnitude and phase of the model's receptance; see :meth:`FRFMatrix.plot`.
+
+        Parameters
+        ----------
+        ax : sequence of two matplotlib Axes, optional
+            Axes for magnitude and phase; created when omitted.
+        freq_hz : array_like, optional
+            Frequencies (Hz), >= 0, strictly increasing; default 2001 points from 0 to 1.5
+            times the highest natural frequency.
+        components : sequence of str
+            Components to draw ('xx', 'xy', 'yx', 'yy').
+
+        Returns
+        -------
+        list of matplotlib artists
+        """
+        if freq_hz is None:
+            freq_hz = np.linspace(0.0, 1.5 * float(np.max(self.freq_hz)), 2001)
+        return self.frf(freq_hz).plot(ax=ax, components=components)
