@@ -120,6 +120,13 @@ class FRF(NDArrayOperatorsMixin):
         inputs = tuple(x.values if isinstance(x, FRF) else x for x in inputs)
         return getattr(ufunc, method)(*inputs, **kwargs)
 
+    # ``**`` through ndarray's operator, which squares for ``** 2`` (np.power rounds differently)
+    def __pow__(self, other):
+        return self.values ** (other.values if isinstance(other, FRF) else other)
+
+    def __rpow__(self, other):
+        return other ** self.values
+
     def _inplace(self, other):
         # in-place operators fall back to the binary operator: h += x rebinds h to an ndarray
         return NotImplemented
