@@ -742,7 +742,13 @@ class BearingState:
         return pd.DataFrame(data)
 
     def to_frame(self):
-        """The per-ball table (same as :attr:`balls`)."""
+        """The per-ball table (same as :attr:`balls`).
+
+        Returns
+        -------
+        pandas.DataFrame
+            One row per ball (columns: see :attr:`balls`).
+        """
         return self.balls
 
     def plot(self, ax=None):

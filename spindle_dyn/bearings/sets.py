@@ -332,7 +332,15 @@ class SetState:
         return float(self.stiffness[3, 3])
 
     def to_frame(self):
-        """One row per bearing orientation: axial load, contact angles, ball loads, stiffness."""
+        """The set as a table, one row per bearing orientation.
+
+        Returns
+        -------
+        pandas.DataFrame
+            ``orientation`` (+1 / -1), ``n_bearings``, ``axial_load`` (N), ``alpha_inner``,
+            ``alpha_outer`` (rad), ``Q_inner``, ``Q_outer`` (N) of the first ball,
+            ``axial_stiffness``, ``radial_stiffness`` (N/m) of one bearing.
+        """
         import pandas as pd
 
         rows = []
@@ -429,7 +437,13 @@ class SetSweep:
                    Q_outer=np.array([first(r)._table[0, 1] for r in rows]))
 
     def to_frame(self):
-        """The sweep as a pandas DataFrame (one row per speed / preload)."""
+        """The sweep as a table, one row per speed or preload.
+
+        Returns
+        -------
+        pandas.DataFrame
+            One column per field (names and units as in the class docstring).
+        """
         import pandas as pd
 
         return pd.DataFrame({k: getattr(self, k) for k in self.__dataclass_fields__})

@@ -199,7 +199,14 @@ class ModalModel:
         return FRFMatrix.from_array(f, self.receptance(f))
 
     def to_frame(self):
-        """Modes as a pandas DataFrame: freq_hz, damping_ratio, stiffness, mass, phi_x, phi_y."""
+        """The modes as a table, one row per mode.
+
+        Returns
+        -------
+        pandas.DataFrame
+            ``freq_hz`` (Hz), ``damping_ratio``, ``stiffness`` (N/m), ``mass`` (kg), ``phi_x``,
+            ``phi_y``.
+        """
         import pandas as pd
 
         return pd.DataFrame({"freq_hz": self.freq_hz, "damping_ratio": self.damping_ratio,

@@ -540,7 +540,14 @@ class Modes:
         return np.abs(self.eigenvalues)
 
     def to_frame(self):
-        """pandas DataFrame: mode, freq_hz, omega (rad/s), damping_ratio, whirl, rpm."""
+        """The modes as a table, one row per mode.
+
+        Returns
+        -------
+        pandas.DataFrame
+            ``mode`` (1-based), ``freq_hz`` (Hz), ``omega`` (rad/s), ``damping_ratio``,
+            ``whirl``, ``rpm`` (rev/min).
+        """
         import pandas as pd
 
         return pd.DataFrame({"mode": np.arange(1, self.n_modes + 1), "freq_hz": self.freq_hz,
@@ -614,6 +621,10 @@ class Modes:
             Beam (default the first).
         dof : str
             Component ('y', 'z', 'x', 'theta_y', 'theta_z').
+
+        Returns
+        -------
+        list of matplotlib artists
         """
         from spindle_dyn.rotor.plot import plot_mode_shapes
 

@@ -260,7 +260,14 @@ class UnbalanceResponse:
         return self.forward + self.backward
 
     def to_frame(self):
-        """Long-format DataFrame: rpm, beam, x, y_amplitude, y_phase, z_amplitude, z_phase, major_axis."""
+        """The response as a long table, one row per (speed, output point).
+
+        Returns
+        -------
+        pandas.DataFrame
+            ``rpm`` (rev/min), ``beam``, ``x`` (m), ``y_amplitude`` (m), ``y_phase`` (rad),
+            ``z_amplitude`` (m), ``z_phase`` (rad), ``major_axis`` (m).
+        """
         import pandas as pd
 
         ns, npnt = self.y.shape
@@ -271,7 +278,17 @@ class UnbalanceResponse:
             "z_phase": np.angle(self.z).ravel(), "major_axis": self.major_axis.ravel()})
 
     def plot(self, ax=None):
-        """Orbit semi-major axis against speed; see :func:`spindle_dyn.rotor.plot.plot_unbalance`."""
+        """Orbit semi-major axis against speed; see :func:`spindle_dyn.rotor.plot.plot_unbalance`.
+
+        Parameters
+        ----------
+        ax : matplotlib Axes, optional
+            Created when omitted.
+
+        Returns
+        -------
+        list of matplotlib artists
+        """
         from spindle_dyn.rotor.plot import plot_unbalance
 
         return plot_unbalance(self, ax=ax)

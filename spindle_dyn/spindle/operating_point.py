@@ -195,7 +195,13 @@ class OperatingPoint:
                              "theta_y": d[:, 3], "theta_z": d[:, 4]})
 
     def to_frame(self):
-        """The bearing table (same as :attr:`bearings`)."""
+        """The bearing table (same as :attr:`bearings`).
+
+        Returns
+        -------
+        pandas.DataFrame
+            One row per bearing (columns: see :attr:`bearings`).
+        """
         return self.bearings
 
     def plot(self, ax=None, beam: str = "shaft"):
@@ -204,6 +210,7 @@ class OperatingPoint:
         Parameters
         ----------
         ax : matplotlib Axes, optional
+            Created when omitted.
         beam : str
             'shaft', 'housing' or 'sleeve'.
 

@@ -130,7 +130,14 @@ class TimeHistory:
         return f, h
 
     def to_frame(self):
-        """DataFrame: t, force, and the acceleration of every point and direction."""
+        """The history as a table, one row per time step.
+
+        Returns
+        -------
+        pandas.DataFrame
+            ``t`` (s), ``force`` (N), and ``{point}_a{x,y,z}`` (m/s^2): the acceleration of
+            every output point and direction.
+        """
         import pandas as pd
 
         data = {"t": self.t, "force": self.force}
@@ -146,9 +153,11 @@ class TimeHistory:
         Parameters
         ----------
         ax : matplotlib Axes, optional
+            Created when omitted.
         point, direction : str
             Response point and direction.
         kind : {'acceleration', 'velocity', 'displacement'}
+            Which response (m/s^2, m/s or m).
 
         Returns
         -------
