@@ -24,10 +24,10 @@ from spindle_dyn.frf.types import FRF, FRFMatrix
 from spindle_dyn.frf.io import FRFFileError, read_frf, write_frf
 from spindle_dyn.frf.modal_model import ModalModel
 from spindle_dyn.frf.modal_fit import FitResult, FittedModalModel, fit_modal, peak_pick
-from spindle_dyn.frf.rcsa import (BeamModel, Joint, ReceptanceSet, couple, inverse_rcsa,
-                              spindle_base_receptances, spindle_nose_receptances,
-                              spindle_tool_tip_speed_frf, tool_tip_frf, tool_tip_speed_frf_planes, tool_tip_receptances,
-                              tool_tip_speed_frf)
+from spindle_dyn.frf.rcsa import (BeamModel, Joint, ReceptanceSet, TwoPlaneReceptances, couple,
+                              inverse_rcsa, spindle_base_receptances, tool_tip_frf)
+from spindle_dyn.frf.rcsa import (spindle_nose_receptances, spindle_tool_tip_speed_frf,  # deprecated
+                              tool_tip_receptances, tool_tip_speed_frf, tool_tip_speed_frf_planes)
 from spindle_dyn.frf.speed_dependent import SpeedDependentFRF
 from spindle_dyn.rotor.material import Material
 from spindle_dyn.rotor.beam import ElementMatrices, element_matrices
@@ -59,9 +59,11 @@ __all__ = ["FRF", "FRFMatrix", "read_frf", "write_frf", "FRFFileError", "ModalMo
            "FlangeMount", "Switches", "OperatingPoint", "LinearSpindle", "ImpactForce",
            "TimeHistory", "time_history",
            "fit_modal", "peak_pick", "FitResult", "FittedModalModel",
-           "ReceptanceSet", "Joint", "BeamModel", "couple", "tool_tip_receptances", "tool_tip_frf",
-           "tool_tip_speed_frf", "inverse_rcsa", "spindle_nose_receptances", "spindle_base_receptances",
-           "spindle_tool_tip_speed_frf", "tool_tip_speed_frf_planes",
+           "ReceptanceSet", "TwoPlaneReceptances", "Joint", "BeamModel", "couple",
+           "spindle_base_receptances", "tool_tip_frf", "inverse_rcsa",
+           # RCSA names of 0.1, deprecated (DeprecationWarning when called), removed in 0.3
+           "tool_tip_receptances", "tool_tip_speed_frf", "tool_tip_speed_frf_planes",
+           "spindle_tool_tip_speed_frf", "spindle_nose_receptances",
            "InputError", "ConvergenceError", "ChatterkitWarning"]
 
 # module paths of release 0.1 (flat layout), served with a DeprecationWarning until 0.3

@@ -12,7 +12,10 @@ from spindle_dyn.frf.modal_model import ModalModel
 from spindle_dyn.frf.speed_dependent import SpeedDependentFRF
 from spindle_dyn.frf.io import FRFFileError, read_frf, write_frf
 from spindle_dyn.frf.modal_fit import FitResult, FittedModalModel, fit_modal, peak_pick
+from spindle_dyn.frf.rcsa import (BeamModel, Joint, ReceptanceSet, TwoPlaneReceptances, couple,
+                                  inverse_rcsa, spindle_base_receptances, tool_tip_frf)
 
 __all__ = ["FRF", "FRFMatrix", "FORMS", "COMPONENTS", "ModalModel", "SpeedDependentFRF",
            "FRFFileError", "read_frf", "write_frf", "FitResult", "FittedModalModel", "fit_modal",
-           "peak_pick"]
+           "peak_pick", "ReceptanceSet", "TwoPlaneReceptances", "Joint", "BeamModel", "couple",
+           "spindle_base_receptances", "tool_tip_frf", "inverse_rcsa"]

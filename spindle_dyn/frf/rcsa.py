@@ -14,6 +14,50 @@ rotation theta = dv/dx (the beam element's (v, theta_z) plane). Spindle-nose rec
 must use the same axes (a spindle model gives them with the spindle's x axis pointing at the
 tool).
 
+Entry points
+------------
+RCSA is two steps, and there is one function for each, plus the coupling formula itself and
+the inverse problem:
+
+1. :func:`spindle_base_receptances` ``(source, freq_hz, rpm)``: the *base*, what the holder is
+   clamped to. From a :class:`spindle_dyn.Spindle` (its nose with the holder taper fitted) or a
+   :class:`spindle_dyn.Rotor` (at ``x``); one bending plane, a :class:`ReceptanceSet`
+   (``direction='y'`` or ``'z'``), or both planes with the spindle's gyroscopic y-z cross
+   terms at one or several speeds, a :class:`TwoPlaneReceptances` (``direction='both'``).
+   A measured base is a :class:`ReceptanceSet` built by hand or by :func:`inverse_rcsa`.
+2. :func:`tool_tip_frf` ``(assembly, base)``: the tool tip. The result follows the base: one
+   :class:`ReceptanceSet` gives an :class:`FRF` (``output='receptances'``: the tip's own
+   H, L, N, P), a second plane ``base_y`` an :class:`FRFMatrix`, one set per speed with
+   ``rpm`` or a :class:`TwoPlaneReceptances` a :class:`SpeedDependentFRF`.
+3. :func:`couple` (any substructures, any joints) and :func:`inverse_rcsa` (a base from three
+   tap tests on a blank); :class:`BeamModel` and :class:`Joint` are the pieces they take.
+
+Why this cut. A spindle engineer computes (or measures) the base once, since that is the
+expensive part (one nonlinear spindle solve per speed), and couples every holder, tool and
+stick-out of the library to it, so the base is a value that is computed once and passed
+around, and where it came from (measurement, inverse RCSA, a Rotor, a Spindle) changes how it
+is computed, not what it is. The coupling model then follows from what the base carries, with
+no flag to choose it: one-plane sets cannot carry the gyroscopic y-z cross terms, so holder and
+tool are coupled plane by plane as non-spinning beams (their receptances computed once for all
+speeds); a two-plane base from a spindle model carries them, and holder and tool are coupled in
+both planes as spinning beams, with the speed effects of the model the base came from. One
+tool-tip function, not a second one for speeds, because every option (joints, damping, mesh)
+is the same at one speed and at many, and the base already says whether there are speeds;
+only a list of one-plane sets needs ``rpm`` to name them.
+
+Names of release 0.1, served with a :class:`DeprecationWarning` until 0.3::
+
+    tool_tip_receptances(asm, s, **kw)           tool_tip_frf(asm, s, output="receptances", **kw)
+    tool_tip_frf(asm, s, **kw)                   unchanged (now also both planes and speeds)
+    tool_tip_speed_frf(asm, rpm, sx, sy, **kw)   tool_tip_frf(asm, sx, base_y=sy, rpm=rpm, **kw)
+    tool_tip_speed_frf_planes(asm, rpm, f, Y,    tool_tip_frf(asm, TwoPlaneReceptances(rpm, f, Y,
+        axes=a, gyroscopic=g, centrifugal=c)         axes=a, gyroscopic=g, centrifugal=c))
+    spindle_tool_tip_speed_frf(sp, f, rpm,       tool_tip_frf(asm, spindle_base_receptances(
+        assembly=asm, preload=p, **kw)               sp.with_tool(asm), f, rpm, direction="both",
+                                                     preload=p), **kw)
+    spindle_nose_receptances(rotor, x, f, rpm)   spindle_base_receptances(rotor, f, rpm, x=x)
+    spindle_base_receptances(sp, f, rpm)         unchanged (now also a Rotor, or both planes)
+
 Coupling
 --------
 Substructures are joined by the dual (Lagrange-multiplier) frequency-based substructuring
@@ -29,31 +73,43 @@ Holders and tools are free-free Timoshenko beams built from
 :func:`spindle_dyn.rotor.beam.element_matrices` (one bending plane), with hysteretic (structural)
 damping ``K (1 + i eta)``; their receptances come from the complete undamped modal basis
 (exact for this damping model), with the two rigid-body modes at zero frequency.
+
+Layering: this module is in ``spindle_dyn.frf`` (below ``spindle_dyn.spindle``) and works on a
+``Spindle`` by duck typing (``with_tool``, ``operating_point``, ``switches``), never importing it.
 """
 
 from __future__ import annotations
 
+import functools
 import math
-from dataclasses import dataclass
+import warnings
+from dataclasses import InitVar, dataclass
 
 import numpy as np
 
 import tooling as tl
 from chatterkit import validation as val
+from chatterkit.deprecation import REMOVED_IN
 from chatterkit.errors import ConvergenceError, InputError
 from spindle_dyn.frf.modal_fit import fit_modal
 from spindle_dyn.frf.modal_model import ModalModel
 from spindle_dyn.frf.speed_dependent import SpeedDependentFRF
-from spindle_dyn.frf.types import FRF
+from spindle_dyn.frf.types import FRF, FRFMatrix
 from spindle_dyn.rotor.beam import element_matrices
 from spindle_dyn.rotor.material import Material
 
-__all__ = ["ReceptanceSet", "Joint", "BeamModel", "couple", "tool_tip_receptances",
-           "tool_tip_frf", "tool_tip_speed_frf", "inverse_rcsa", "spindle_nose_receptances",
-           "spindle_base_receptances", "spindle_tool_tip_speed_frf", "tool_tip_speed_frf_planes"]
+__all__ = ["ReceptanceSet", "TwoPlaneReceptances", "Joint", "BeamModel", "couple",
+           "spindle_base_receptances", "tool_tip_frf", "inverse_rcsa",
+           # deprecated (release 0.1 names), removed in 0.3
+           "tool_tip_receptances", "tool_tip_speed_frf", "tool_tip_speed_frf_planes",
+           "spindle_tool_tip_speed_frf", "spindle_nose_receptances"]
 
 _PLANE = np.array([1, 4, 6, 9])      # v1, theta_z1, v2, theta_z2 inside the 10 x 10 element
 _LATERAL = np.array([1, 2, 3, 4, 6, 7, 8, 9])     # v, w, theta_y, theta_z of both nodes
+# RCSA axes from the spindle model's axes: x' = -x, y' = y, z' = -z (a half turn about y), so
+# (v, w, theta_y, theta_z)' = T (v, w, theta_y, theta_z) and the spin about x' is -Omega.
+_T4 = np.diag([1.0, -1.0, 1.0, -1.0])
+_COORDS4 = ("v", "w", "theta_y", "theta_z")
 
 
 # ---------------------------------------------------------------------------- data types
@@ -199,6 +255,120 @@ class Joint:
             if not math.isinf(k) and (k > 0.0 or c > 0.0):
                 out[:, i, i] = 1.0 / (k + 1j * omega * c)
         return out
+
+
+@dataclass(frozen=True)
+class TwoPlaneReceptances:
+    """Receptances at one coordinate in both bending planes, at one or more spindle speeds.
+
+    The base for two-plane RCSA (:func:`tool_tip_frf`): the 4 x 4 receptances between the
+    displacements and rotations (v, w, theta_y, theta_z) of the spindle nose, including the
+    y-z cross terms that the spindle's gyroscopic effects cause at speed. Usually made by
+    :func:`spindle_base_receptances` with ``direction='both'``.
+
+    Parameters
+    ----------
+    rpm : array_like, shape (n_rpm,)
+        Spindle speeds (rev/min), >= 0, strictly increasing.
+    freq_hz : array_like, shape (n_freq,)
+        Frequencies (Hz), > 0, strictly increasing.
+    matrix : array_like, complex, shape (n_rpm, n_freq, 4, 4)
+        Receptances between (v, w, theta_y, theta_z) at each speed: m/N between
+        displacements, 1/N and rad/N between a displacement and a rotation, rad/(N m) between
+        rotations. Stored in RCSA axes.
+    axes : {'rcsa', 'spindle'}, optional
+        Axes of ``matrix`` as given: ``'rcsa'`` (default) x from the spindle into the tool
+        (the holder and tool beams' axes: theta_z = dv/dx, theta_y = -dw/dx, spin -rpm about
+        +x); ``'spindle'`` the spindle model's axes (x from the nose into the spindle, spin
+        +rpm about +x), converted to RCSA axes (a half turn about y).
+    gyroscopic : bool, optional
+        Give the holder and tool beams coupled to this base their gyroscopic matrices
+        (default True).
+    centrifugal : bool, optional
+        Give them the spin-softening matrix -Omega^2 MC (default False).
+    label : str, optional
+        Free text.
+    """
+
+    rpm: np.ndarray
+    freq_hz: np.ndarray
+    matrix: np.ndarray
+    axes: InitVar[str] = "rcsa"
+    gyroscopic: bool = True
+    centrifugal: bool = False
+    label: str = ""
+
+    def __post_init__(self, axes):
+        r = val.finite_array("rpm", self.rpm, ndim=1, non_negative=True, increasing=True)
+        f = val.finite_array("freq_hz", self.freq_hz, ndim=1, positive=True, increasing=True)
+        if axes not in ("rcsa", "spindle"):
+            raise InputError("axes", axes, "'rcsa' or 'spindle'")
+        Y = val.finite_array("matrix", self.matrix, dtype=np.complex128)
+        if Y.shape != (r.size, f.size, 4, 4):
+            raise InputError("matrix", f"array of shape {Y.shape}", f"shape ({r.size}, {f.size}, 4, 4)")
+        if axes == "spindle":
+            Y = _T4 @ Y @ _T4
+        for name in ("gyroscopic", "centrifugal"):
+            v = getattr(self, name)
+            if not isinstance(v, (bool, np.bool_)):
+                raise InputError(name, v, "True or False")
+            object.__setattr__(self, name, bool(v))
+        for name, arr in (("rpm", r), ("freq_hz", f), ("matrix", Y)):
+            arr = np.array(arr)
+            arr.setflags(write=False)
+            object.__setattr__(self, name, arr)
+
+    @property
+    def omega(self) -> np.ndarray:
+        """Circular frequencies (rad/s)."""
+        return 2.0 * np.pi * self.freq_hz
+
+    def plane(self, direction: str = "y", index: int = 0) -> ReceptanceSet:
+        """The one-plane set (H, L, N, P) of one bending plane at one speed.
+
+        Parameters
+        ----------
+        direction : {'y', 'z'}, optional
+            Bending plane; in both, theta = dv/dx (for z: -theta_y).
+        index : int, optional
+            Speed index into :attr:`rpm`.
+
+        Returns
+        -------
+        ReceptanceSet
+        """
+        if direction not in ("y", "z"):
+            raise InputError("direction", direction, "'y' or 'z'")
+        if isinstance(index, bool) or not isinstance(index, (int, np.integer)) \
+                or not 0 <= index < self.rpm.size:
+            raise InputError("index", index, f"an integer in [0, {self.rpm.size - 1}]")
+        Y = self.matrix[index]
+        (a, b), sign = ((0, 3), 1.0) if direction == "y" else ((1, 2), -1.0)
+        return ReceptanceSet(self.freq_hz, Y[:, a, a], sign * Y[:, a, b], sign * Y[:, b, a],
+                             Y[:, b, b], label=f"{self.label} {direction}, {self.rpm[index]:g} rpm".strip())
+
+    def to_frame(self):
+        """pandas DataFrame: rpm, freq_hz and real/imag of the 16 entries (``v_w_real``, ...)."""
+        import pandas as pd
+
+        n_r, n_f = self.rpm.size, self.freq_hz.size
+        data = {"rpm": np.repeat(self.rpm, n_f), "freq_hz": np.tile(self.freq_hz, n_r)}
+        for i, a in enumerate(_COORDS4):
+            for j, b in enumerate(_COORDS4):
+                v = self.matrix[:, :, i, j].ravel()
+                data[f"{a}_{b}_real"], data[f"{a}_{b}_imag"] = v.real, v.imag
+        return pd.DataFrame(data)
+
+    def plot(self, ax=None):
+        """Magnitude and phase of H_vv (m/N) at each speed; see :func:`spindle_dyn.frf.plot.plot_frf`."""
+        from spindle_dyn.frf.plot import plot_frf
+
+        artists = []
+        for i, r in enumerate(self.rpm):
+            a = plot_frf(self.freq_hz, self.matrix[i, :, 0, 0], ax=ax, label=f"{r:g} rpm")
+            ax = [a[0].axes, a[-1].axes]
+            artists += a
+        return artists
 
 
 def _material(m) -> Material:
@@ -443,11 +613,34 @@ def couple(receptances, connections, omega=None, *, dofs: int = 2) -> np.ndarray
 
 
 # ---------------------------------------------------------------------------- tool tip
-def _assembly_models(assembly, tool_joint, max_element_length, loss_factor):
+def _renamed_keyword(old: str, new: str):
+    """Accept keyword ``old`` (a parameter name of release 0.1) for ``new``, with a warning."""
+
+    def wrap(fn):
+        @functools.wraps(fn)
+        def inner(*args, **kwargs):
+            if old in kwargs:
+                if new in kwargs:
+                    raise TypeError(f"{fn.__name__}() got both {old!r} and {new!r}")
+                warnings.warn(_deprecation(f"{fn.__name__}({old}=...)", f"{fn.__name__}({new}=...)"),
+                              DeprecationWarning, stacklevel=2)
+                kwargs[new] = kwargs.pop(old)
+            return fn(*args, **kwargs)
+
+        return inner
+
+    return wrap
+
+
+def _deprecation(old: str, new: str) -> str:
+    return f"{old} is deprecated and will be removed in chatterkit {REMOVED_IN}; use {new}"
+
+
+def _assembly_models(assembly, tool_joint, max_element_length, loss_factor, planes=1):
     """Beam models of a tooling.ToolAssembly: one beam (rigid tool joint) or holder + tool."""
     if not all(hasattr(assembly, a) for a in ("holder_sections", "tool_sections", "tip_x")):
         raise InputError("assembly", type(assembly).__name__, "a tooling.ToolAssembly")
-    kw = dict(max_element_length=max_element_length, loss_factor=loss_factor)
+    kw = dict(max_element_length=max_element_length, loss_factor=loss_factor, planes=planes)
     if tool_joint is None or tool_joint.rigid:
         beam = BeamModel(assembly.sections(), [0.0, assembly.tip_x], **kw)
         return [beam], []
@@ -456,12 +649,18 @@ def _assembly_models(assembly, tool_joint, max_element_length, loss_factor):
     return [holder, tool], [(1, 1, 2, 0, tool_joint)]
 
 
-def _check_spindle(spindle, freq_hz=None):
-    if not isinstance(spindle, ReceptanceSet):
-        raise InputError("spindle", type(spindle).__name__, "a ReceptanceSet (H, L, N, P at the nose)")
-    if freq_hz is not None and not np.array_equal(spindle.freq_hz, freq_hz):
-        raise InputError("spindle.freq_hz", "different frequencies", "the same frequencies for every set")
-    return spindle
+def _check_set(base, freq_hz=None, field="base"):
+    if not isinstance(base, ReceptanceSet):
+        raise InputError(field, type(base).__name__, "a ReceptanceSet (H, L, N, P at the nose)")
+    if freq_hz is not None and not np.array_equal(base.freq_hz, freq_hz):
+        raise InputError(f"{field}.freq_hz", "different frequencies", "the same frequencies for every set")
+    return base
+
+
+def _check_joints(spindle_joint, tool_joint):
+    for name, j in (("spindle_joint", spindle_joint), ("tool_joint", tool_joint)):
+        if j is not None and not isinstance(j, Joint):
+            raise InputError(name, type(j).__name__, "a Joint, or None for rigid")
 
 
 def _tip_from_models(models, tool_connections, spindle_matrix, omega, spindle_joint):
@@ -474,95 +673,44 @@ def _tip_from_models(models, tool_connections, spindle_matrix, omega, spindle_jo
     return Yc[:, tip:tip + 2, tip:tip + 2]
 
 
-def tool_tip_receptances(assembly, spindle: ReceptanceSet, *, spindle_joint: Joint | None = None,
-                         tool_joint: Joint | None = None, loss_factor: float = 0.0,
-                         max_element_length: float = 0.005) -> ReceptanceSet:
-    """Tool-tip receptances by coupling holder and tool to the spindle nose.
-
-    Parameters
-    ----------
-    assembly : tooling.ToolAssembly
-        Holder, tool and stick-out; x = 0 at the gauge line (coupled to the spindle nose).
-    spindle : ReceptanceSet
-        Spindle-nose receptances H11, L11, N11, P11 at the gauge line (measured, from
-        :func:`inverse_rcsa` or from a spindle model).
-    spindle_joint : Joint, optional
-        Spindle-holder (taper) joint; default rigid.
-    tool_joint : Joint, optional
-        Holder-tool joint at the holder face; default rigid (tool and holder one beam).
-    loss_factor : float, optional
-        Structural damping of holder and tool, eta in K (1 + i eta) (default 0).
-    max_element_length : float, optional
-        Largest beam element (m), default 5 mm.
-
-    Returns
-    -------
-    ReceptanceSet
-        H, L, N, P at the tool tip.
-    """
-    _check_spindle(spindle)
+def _tip_one_plane(assembly, base, spindle_joint, tool_joint, loss_factor, max_element_length,
+                   field="base") -> ReceptanceSet:
+    """Tool-tip H, L, N, P of one plane at one speed (non-spinning holder and tool)."""
+    _check_set(base, field=field)
     models, conns = _assembly_models(assembly, tool_joint, max_element_length, loss_factor)
-    tip = _tip_from_models(models, conns, spindle.matrix, spindle.omega, spindle_joint)
-    return ReceptanceSet.from_matrix(spindle.freq_hz, tip, label="tool tip")
+    tip = _tip_from_models(models, conns, base.matrix, base.omega, spindle_joint)
+    return ReceptanceSet.from_matrix(base.freq_hz, tip, label="tool tip")
 
 
-def tool_tip_frf(assembly, spindle: ReceptanceSet, **options) -> FRF:
-    """Tool-tip direct receptance H (m/N) by RCSA; options as :func:`tool_tip_receptances`.
-
-    Parameters
-    ----------
-    assembly : tooling.ToolAssembly
-        Holder, tool and stick-out.
-    spindle : ReceptanceSet
-        Spindle-nose receptances at the gauge line.
-    **options
-        ``spindle_joint``, ``tool_joint``, ``loss_factor``, ``max_element_length``.
-    """
-    return tool_tip_receptances(assembly, spindle, **options).frf()
-
-
-def tool_tip_speed_frf(assembly, rpm, spindle_x, spindle_y=None, *,
-                       spindle_joint: Joint | None = None, tool_joint: Joint | None = None,
-                       loss_factor: float = 0.0, max_element_length: float = 0.005,
-                       n_modes: int | None = None):
-    """Tool-tip FRFs at each spindle speed, from spindle-nose receptances per rpm.
-
-    Holder and tool are non-rotating free-free beams (their gyroscopic terms are neglected),
-    so their receptances are computed once; only the coupling is repeated per speed.
-    Directions are coupled separately (cross receptances xy, yx are zero).
-
-    Parameters
-    ----------
-    assembly : tooling.ToolAssembly
-        Holder, tool and stick-out.
-    rpm : array_like, shape (n_rpm,)
-        Spindle speeds (rev/min), increasing.
-    spindle_x : sequence of ReceptanceSet
-        Spindle-nose receptances in the x (feed) direction, one per rpm, same frequencies.
-    spindle_y : sequence of ReceptanceSet, optional
-        The same in y; default ``spindle_x`` (axisymmetric spindle).
-    spindle_joint, tool_joint, loss_factor, max_element_length : optional
-        As for :func:`tool_tip_receptances`.
-    n_modes : int, optional
-        When given, fit this many modes per direction at every rpm
-        (:func:`spindle_dyn.fit_modal`) and attach the modal models (for the time-domain and
-        discretization methods).
-
-    Returns
-    -------
-    SpeedDependentFRF
-        Tool-tip receptance matrices (n_rpm, n_freq, 2, 2), m/N.
-    """
-
+def _tip_per_plane_speeds(assembly, rpm, base_x, base_y, spindle_joint, tool_joint, loss_factor,
+                          max_element_length, n_modes, fields=("base", "base_y"),
+                          set_fields=("base", "base_y")) -> SpeedDependentFRF:
+    """Tool-tip FRFs per rpm from one-plane sets per rpm, planes coupled separately."""
     r = val.finite_array("rpm", rpm, ndim=1, non_negative=True, increasing=True)
-    sx = list(spindle_x)
-    sy = sx if spindle_y is None else list(spindle_y)
-    for name, s in (("spindle_x", sx), ("spindle_y", sy)):
+    seqs = []
+    for name, s in zip(fields, (base_x, base_y)):
+        if s is None:
+            seqs.append(None)
+            continue
+        if isinstance(s, (ReceptanceSet, np.ndarray, str)):
+            raise InputError(name, type(s).__name__, f"a sequence of {r.size} ReceptanceSets (one per rpm)")
+        try:
+            seqs.append(list(s))
+        except TypeError:
+            raise InputError(name, type(s).__name__,
+                             f"a sequence of {r.size} ReceptanceSets (one per rpm)") from None
+    sx = seqs[0]
+    sy = sx if base_y is None else seqs[1]
+    for name, s in zip(fields, (sx, sy)):
         if len(s) != r.size:
             raise InputError(name, f"{len(s)} sets", f"{r.size} ReceptanceSets (one per rpm)")
-    f = _check_spindle(sx[0]).freq_hz
-    for s in sx + sy:
-        _check_spindle(s, f)
+    f = _check_set(sx[0], field=set_fields[0]).freq_hz
+    for s in sx:
+        _check_set(s, f, set_fields[0])
+    for s in sy:
+        _check_set(s, f, set_fields[1])
+    if n_modes is not None:
+        n_modes = val.positive_int("n_modes", n_modes)
     models, conns = _assembly_models(assembly, tool_joint, max_element_length, loss_factor)
     omega = 2 * np.pi * f
     # beam receptances once, then one batched coupling over (rpm x frequency)
@@ -576,17 +724,16 @@ def tool_tip_speed_frf(assembly, rpm, spindle_x, spindle_y=None, *,
         return Yc[:, start, start].reshape(len(sets), f.size)
 
     hx = tips(sx)
-    hy = hx if spindle_y is None else tips(sy)
+    hy = hx if base_y is None else tips(sy)
     values = np.zeros((r.size, f.size, 2, 2), dtype=complex)
     values[:, :, 0, 0], values[:, :, 1, 1] = hx, hy
     modal = None
     if n_modes is not None:
-
         modal = []
         for i, rpm_i in enumerate(r):
             try:
                 mx = fit_modal(FRF(f, hx[i]), n_modes, direction="x")
-                my = mx.in_direction("y") if spindle_y is None else \
+                my = mx.in_direction("y") if base_y is None else \
                     fit_modal(FRF(f, hy[i]), n_modes, direction="y")
             except ConvergenceError as exc:
                 raise ConvergenceError(f"modal fit of the tool-tip FRF failed: {exc}",
@@ -594,6 +741,139 @@ def tool_tip_speed_frf(assembly, rpm, spindle_x, spindle_y=None, *,
                                        where=f"{rpm_i:g} rpm") from exc
             modal.append(ModalModel.combine(mx, my, label=f"tool tip {rpm_i:g} rpm"))
     return SpeedDependentFRF(r, f, values, modal=modal, point="tool_tip")
+
+
+def _tip_two_planes(assembly, base: TwoPlaneReceptances, spindle_joint, tool_joint, loss_factor,
+                    max_element_length) -> SpeedDependentFRF:
+    """Tool-tip FRFs per rpm in both planes, spinning holder and tool on a 4 x 4 base."""
+    models, conns = _assembly_models(assembly, tool_joint, max_element_length, loss_factor, planes=2)
+    f, r, Y = base.freq_hz, base.rpm, base.matrix
+    omega = 2 * np.pi * f
+    values = np.empty((r.size, f.size, 2, 2), dtype=complex)
+    for i, rpm_i in enumerate(r):
+        beams = [m.receptances(f, -float(rpm_i), gyroscopic=base.gyroscopic,
+                               centrifugal=base.centrifugal) for m in models]
+        Yc = couple([Y[i]] + beams, [(0, 0, 1, 0, spindle_joint)] + conns, omega, dofs=4)
+        tip = 4 + sum(B.shape[1] for B in beams[:-1]) + 4
+        H = Yc[:, tip:tip + 2, tip:tip + 2]                 # (v', w') at the tip
+        values[i] = _T4[:2, :2] @ H @ _T4[:2, :2]           # back to spindle y, z
+    return SpeedDependentFRF(r, f, values, point="tool_tip")
+
+
+@_renamed_keyword("spindle", "base")
+def tool_tip_frf(assembly, base, *, base_y=None, rpm=None, spindle_joint: Joint | None = None,
+                 tool_joint: Joint | None = None, loss_factor: float = 0.0,
+                 max_element_length: float = 0.005, n_modes: int | None = None,
+                 output: str = "frf"):
+    """Tool-tip receptance by coupling holder and tool to a base (RCSA).
+
+    The result follows the base:
+
+    ============================================  ===============================  ==========
+    ``base``                                      coupling                         returns
+    ============================================  ===============================  ==========
+    :class:`ReceptanceSet`                        one plane                        :class:`FRF` H (m/N)
+    :class:`ReceptanceSet` and ``base_y``         each plane separately            :class:`FRFMatrix`
+    sequence of :class:`ReceptanceSet` and        each plane separately, once per  :class:`SpeedDependentFRF`
+    ``rpm`` (optionally ``base_y``, a sequence)   speed (non-spinning beams)
+    :class:`TwoPlaneReceptances`                  both planes at each of its       :class:`SpeedDependentFRF`
+                                                  speeds (spinning beams)
+    ============================================  ===============================  ==========
+
+    One-plane sets cannot carry the spindle's gyroscopic y-z cross terms, so with them holder
+    and tool are non-spinning beams (computed once for all speeds) and the cross receptances xy,
+    yx are zero. A two-plane base carries them: holder and tool then spin with the spindle, with
+    the gyroscopic (and centrifugal) matrices the base asks for (from the spindle's switches
+    when :func:`spindle_base_receptances` made it), and xy, yx are computed.
+
+    Parameters
+    ----------
+    assembly : tooling.ToolAssembly
+        Holder, tool and stick-out; x = 0 at the gauge line (coupled to the base).
+    base : ReceptanceSet, sequence of ReceptanceSet or TwoPlaneReceptances
+        What the holder is clamped to, at the gauge line: spindle-nose receptances H, L, N, P
+        (measured, from :func:`inverse_rcsa` or from :func:`spindle_base_receptances`); with
+        ``rpm``, one set per speed, all at the same frequencies (Hz). A one-plane base is the
+        stability frame's x direction (the spindle's y).
+    base_y : ReceptanceSet or sequence of ReceptanceSet, optional
+        The base in the stability frame's y direction (the spindle's z), like ``base``. With
+        ``rpm`` the default is ``base`` (an axisymmetric spindle); at one speed, without it the
+        result is one plane.
+    rpm : array_like, shape (n_rpm,), optional
+        Spindle speeds (rev/min), >= 0, strictly increasing, one per set of ``base``. Only for
+        a sequence of one-plane sets (a :class:`TwoPlaneReceptances` carries its speeds).
+    spindle_joint : Joint, optional
+        Spindle-holder (taper) joint; default rigid.
+    tool_joint : Joint, optional
+        Holder-tool joint at the holder face; default rigid (tool and holder one beam).
+    loss_factor : float, optional
+        Structural damping of holder and tool, eta in K (1 + i eta), >= 0 (default 0).
+    max_element_length : float, optional
+        Largest beam element of holder and tool (m), > 0, default 5 mm.
+    n_modes : int, optional
+        With ``rpm``: fit this many modes per direction at every speed
+        (:func:`spindle_dyn.fit_modal`) and attach the modal models to the result (for the
+        time-domain and discretization methods).
+    output : {'frf', 'receptances'}, optional
+        ``'frf'`` (default) as in the table; ``'receptances'`` (one plane, one speed only)
+        returns the tip's :class:`ReceptanceSet` H, L, N, P instead, for further coupling.
+
+    Returns
+    -------
+    FRF, FRFMatrix, SpeedDependentFRF or ReceptanceSet
+        Tool-tip receptance (m/N), as in the table above; a :class:`SpeedDependentFRF` has
+        ``point="tool_tip"`` and shape (n_rpm, n_freq, 2, 2).
+
+    Examples
+    --------
+    >>> import numpy as np, spindle_dyn as sd, tooling
+    >>> f = np.linspace(100.0, 5000.0, 50)
+    >>> base = sd.ReceptanceSet(f, h=np.full(50, 1e-8 + 0j), l=np.full(50, 1e-7 + 0j),
+    ...                         p=np.full(50, 1e-5 + 0j))
+    >>> asm = tooling.ToolAssembly(tooling.shrink_fit_holder("CAT40", 0.012),
+    ...                            tooling.Tool(tooling.EndMill(0.012, 4, flute_length=0.026),
+    ...                                         overall_length=0.083), stick_out=0.045)
+    >>> type(sd.tool_tip_frf(asm, base)).__name__, type(sd.tool_tip_frf(asm, base, base_y=base)).__name__
+    ('FRF', 'FRFMatrix')
+    >>> sd.tool_tip_frf(asm, [base, base], rpm=[0.0, 10000.0]).values.shape
+    (2, 50, 2, 2)
+    """
+    if output not in ("frf", "receptances"):
+        raise InputError("output", output, "'frf' or 'receptances'")
+    _check_joints(spindle_joint, tool_joint)
+    opts = dict(spindle_joint=spindle_joint, tool_joint=tool_joint, loss_factor=loss_factor,
+                max_element_length=max_element_length)
+    if output == "receptances" and (rpm is not None or base_y is not None
+                                    or not isinstance(base, ReceptanceSet)):
+        raise InputError("output", output, "'frf' (the tip's ReceptanceSet is for one "
+                                           "ReceptanceSet base, without base_y and rpm)")
+    if isinstance(base, TwoPlaneReceptances):
+        for name, v in (("base_y", base_y), ("rpm", rpm), ("n_modes", n_modes)):
+            if v is not None:
+                raise InputError(name, v, "None with a TwoPlaneReceptances base (it carries both "
+                                          "planes and its speeds)")
+        return _tip_two_planes(assembly, base, **opts)
+    if isinstance(base, ReceptanceSet):
+        if rpm is not None:
+            raise InputError("rpm", rpm, "None for one ReceptanceSet (give one set per speed, "
+                                         "a sequence, with rpm)")
+        if n_modes is not None:
+            raise InputError("n_modes", n_modes, "None at one speed (fit the FRF with "
+                                                 "spindle_dyn.fit_modal)")
+        if base_y is None:
+            tip = _tip_one_plane(assembly, base, **opts)
+            return tip if output == "receptances" else tip.frf()
+        _check_set(base_y, base.freq_hz, "base_y")
+        hx = _tip_one_plane(assembly, base, **opts).h
+        hy = _tip_one_plane(assembly, base_y, field="base_y", **opts).h
+        return FRFMatrix(base.freq_hz, xx=hx, yy=hy, label="tool tip")
+    if isinstance(base, (np.ndarray, str)) or not hasattr(base, "__iter__"):
+        raise InputError("base", type(base).__name__,
+                         "a ReceptanceSet, a sequence of them (one per rpm) or a "
+                         "TwoPlaneReceptances (see spindle_base_receptances)")
+    if rpm is None:
+        raise InputError("rpm", None, "speeds (rev/min), one per ReceptanceSet of base")
+    return _tip_per_plane_speeds(assembly, rpm, base, base_y, n_modes=n_modes, **opts)
 
 
 # ---------------------------------------------------------------------------- inverse RCSA
@@ -660,41 +940,15 @@ def inverse_rcsa(blank_sections, x1: float, x2: float, h11, h12, h22, *,
     return ReceptanceSet.from_matrix(freq, base, label="base (inverse RCSA)")
 
 
-# ---------------------------------------------------------------------------- from a model
-def spindle_nose_receptances(rotor, x: float, freq_hz, rpm: float = 0.0, *, beam=None,
-                             direction: str = "y", **frf_options) -> ReceptanceSet:
-    """Spindle-nose receptances H, L, N, P of a :class:`spindle_dyn.Rotor` at position x.
+# ---------------------------------------------------------------------------- the base
+def _is_spindle(source) -> bool:
+    """A spindle_dyn.Spindle, by duck typing (this layer does not import spindle_dyn.spindle)."""
+    return hasattr(source, "with_tool") and hasattr(source, "operating_point")
 
-    Uses ``rotor.frf`` with the translational DOF ``direction`` ('y' or 'z') and the matching
-    rotation (theta_z for y, -theta_y for z, so that theta = dv/dx in both planes).
 
-    Parameters
-    ----------
-    rotor : spindle_dyn.Rotor
-        The spindle model (without the holder and tool), its x axis pointing at the tool.
-    x : float
-        Nose position (m) on ``beam``.
-    freq_hz : array_like
-        Frequencies (Hz), > 0.
-    rpm : float, optional
-        Spindle speed (rev/min).
-    beam : str, optional
-        Beam name (default the first beam).
-    direction : {'y', 'z'}, optional
-        Bending plane.
-    **frf_options
-        Passed to ``rotor.frf`` (``method``, ``modal_damping``, ``n_basis``).
-
-    Returns
-    -------
-    ReceptanceSet
-    """
-    if direction not in ("y", "z"):
-        raise InputError("direction", direction, "'y' or 'z'")
-    if not hasattr(rotor, "frf"):
-        raise InputError("rotor", type(rotor).__name__, "a spindle_dyn.Rotor with .frf")
+def _rotor_base(rotor, x, f, rpm, beam, direction, frf_options) -> ReceptanceSet:
+    """H, L, N, P of a Rotor at x, in the rotor's axes (x pointing at the tool)."""
     rot, sign = ("theta_z", 1.0) if direction == "y" else ("theta_y", -1.0)
-    f = val.finite_array("freq_hz", freq_hz, ndim=1, positive=True, increasing=True)
 
     def pt(d):
         return (x, d) if beam is None else (beam, x, d)
@@ -722,37 +976,8 @@ def _taper_stub(spindle):
     return tl.ToolAssembly(holder, tool, 2 * L)
 
 
-def spindle_base_receptances(spindle, freq_hz, rpm: float = 0.0, *, direction: str = "y",
-                             preload: float = 900.0) -> ReceptanceSet:
-    """Spindle-nose receptances of a :class:`spindle_dyn.Spindle` with the holder taper fitted.
-
-    The spindle model fuses the holder's taper shank into the spindle nose; the matching RCSA
-    base is the spindle with that taper shank and nothing outside the nose (the "spindle +
-    holder taper" base of Schmitz & Smith 2009, ch. 7). This builds that variant (a 1 mm,
-    0.5 g stub stands in for the outside part), solves the operating point at ``rpm`` and
-    returns H, L, N, P at the nose in RCSA axes: the spindle's x points into the spindle, so
-    the cross terms of the y plane change sign (theta = dv/dx with x towards the tool).
-
-    Parameters
-    ----------
-    spindle : spindle_dyn.Spindle
-        The spindle; its tool (if any) supplies the taper shank, else its interface does.
-    freq_hz : array_like
-        Frequencies (Hz), > 0, increasing.
-    rpm : float, optional
-        Spindle speed (rev/min).
-    direction : {'y', 'z'}, optional
-        Spindle direction (the stability frame's x is the spindle's y, its y the spindle's z).
-    preload : float, optional
-        Preload (N), as for ``Spindle.operating_point``.
-
-    Returns
-    -------
-    ReceptanceSet
-    """
-    if direction not in ("y", "z"):
-        raise InputError("direction", direction, "'y' or 'z'")
-    f = val.finite_array("freq_hz", freq_hz, ndim=1, positive=True, increasing=True)
+def _spindle_base_one_plane(spindle, f, rpm, direction, preload) -> ReceptanceSet:
+    """H, L, N, P at the taper-fitted nose of a Spindle, in RCSA axes."""
     op = spindle.with_tool(_taper_stub(spindle)).operating_point(rpm=rpm, preload=preload)
     rot, sign = ("theta_z", -1.0) if direction == "y" else ("theta_y", 1.0)
     H = op.frf(f, "nose", direction=direction)
@@ -760,11 +985,6 @@ def spindle_base_receptances(spindle, freq_hz, rpm: float = 0.0, *, direction: s
     N = sign * op.frf(f, "nose", direction=(rot, direction))
     P = op.frf(f, "nose", direction=rot)
     return ReceptanceSet(f, H, L, N, P, label=f"{spindle.name} nose, {float(rpm):g} rpm")
-
-
-# RCSA axes from the spindle model's axes: x' = -x, y' = y, z' = -z (a half turn about y), so
-# (v, w, theta_y, theta_z)' = T (v, w, theta_y, theta_z) and the spin about x' is -Omega.
-_T4 = np.diag([1.0, -1.0, 1.0, -1.0])
 
 
 def _base_matrix4(spindle, f, rpm, preload):
@@ -775,15 +995,163 @@ def _base_matrix4(spindle, f, rpm, preload):
     return _T4 @ Y @ _T4
 
 
+@_renamed_keyword("spindle", "source")
+def spindle_base_receptances(source, freq_hz, rpm=0.0, *, direction: str = "y", x=None, beam=None,
+                             preload=None, **frf_options):
+    """The RCSA base (what the holder is clamped to) from a spindle or rotor model.
+
+    From a :class:`spindle_dyn.Spindle`: the spindle model fuses the holder's taper shank into
+    the spindle nose, so the matching base is the spindle with that taper shank and nothing
+    outside the nose (the "spindle + holder taper" base of Schmitz & Smith 2009, ch. 7). This
+    builds that variant (a 1 mm, 0.5 g stub stands in for the outside part; the taper comes
+    from the spindle's tool, else from its interface: pass ``spindle.with_tool(assembly)`` for
+    another holder's taper), solves the operating point at each speed and returns the
+    receptances at the nose in RCSA axes (the spindle's x points into the spindle, so the
+    cross terms of the y plane change sign: theta = dv/dx with x towards the tool).
+
+    From a :class:`spindle_dyn.Rotor`: the receptances at ``x`` from ``rotor.frf`` with the
+    translational DOF ``direction`` and the matching rotation (theta_z for y, -theta_y for z,
+    so that theta = dv/dx in both planes); the rotor's x axis must point at the tool.
+
+    Parameters
+    ----------
+    source : spindle_dyn.Spindle or spindle_dyn.Rotor
+        The spindle (its tool, if any, supplies the taper shank) or a rotor model without the
+        holder and tool.
+    freq_hz : array_like, shape (n_freq,)
+        Frequencies (Hz), > 0, strictly increasing.
+    rpm : float or array_like, optional
+        Spindle speed (rev/min), default 0; several speeds (>= 0, strictly increasing) with
+        ``direction='both'``.
+    direction : {'y', 'z', 'both'}, optional
+        Bending plane: ``'y'`` (default) or ``'z'`` of the spindle (the stability frame's x is
+        the spindle's y, its y the spindle's z); ``'both'`` (a Spindle only) both planes with
+        their gyroscopic cross terms.
+    x : float, optional
+        Nose position (m) on the rotor's beam; required for a Rotor, not allowed for a Spindle.
+    beam : str, optional
+        Beam name of a Rotor (default its first beam).
+    preload : float, optional
+        Preload (N) of a Spindle, as for ``Spindle.operating_point`` (default 900 N).
+    **frf_options
+        Rotor only: passed to ``rotor.frf`` (``method``, ``modal_damping``, ``n_basis``).
+
+    Returns
+    -------
+    ReceptanceSet or TwoPlaneReceptances
+        H, L, N, P of one plane at one speed (m/N, 1/N, rad/N, rad/(N m)); with
+        ``direction='both'``, the 4 x 4 receptances at each speed, with ``gyroscopic`` and
+        ``centrifugal`` from the spindle's ``switches`` (``shaft_gyroscopic``,
+        ``shaft_centrifugal``) for the holder and tool beams coupled to it.
+    """
+    if direction not in ("y", "z", "both"):
+        raise InputError("direction", direction, "'y', 'z' or 'both'")
+    f = val.finite_array("freq_hz", freq_hz, ndim=1, positive=True, increasing=True)
+    if _is_spindle(source):
+        for name, v in (("x", x), ("beam", beam)):
+            if v is not None:
+                raise InputError(name, v, "None for a Spindle (the base is its nose)")
+        if frf_options:
+            name = sorted(frf_options)[0]
+            raise InputError(name, frf_options[name], "no Rotor.frf options for a Spindle "
+                                                      "(direction, preload)")
+        preload = 900.0 if preload is None else val.finite("preload", preload)
+        if direction != "both":
+            return _spindle_base_one_plane(source, f, val.finite("rpm", rpm), direction, preload)
+        r = val.finite_array("rpm", rpm, ndim=1, non_negative=True, increasing=True)
+        nose = np.stack([_base_matrix4(source, f, float(s), preload) for s in r])
+        sw = source.switches
+        return TwoPlaneReceptances(r, f, nose, gyroscopic=sw.shaft_gyroscopic,
+                                   centrifugal=sw.shaft_centrifugal, label=f"{source.name} nose")
+    if hasattr(source, "frf"):
+        if preload is not None:
+            raise InputError("preload", preload, "None for a Rotor (its bearings are linear)")
+        if direction == "both":
+            raise InputError("direction", direction, "'y' or 'z' for a Rotor (both planes: a Spindle)")
+        if x is None:
+            raise InputError("x", None, "the nose position (m) on the rotor's beam")
+        return _rotor_base(source, val.finite("x", x), f, val.finite("rpm", rpm), beam, direction,
+                           frf_options)
+    raise InputError("source", type(source).__name__, "a spindle_dyn.Spindle or a spindle_dyn.Rotor")
+
+
+# ---------------------------------------------------------------------------- names of 0.1
+def tool_tip_receptances(assembly, spindle: ReceptanceSet, *, spindle_joint: Joint | None = None,
+                         tool_joint: Joint | None = None, loss_factor: float = 0.0,
+                         max_element_length: float = 0.005) -> ReceptanceSet:
+    """Tool-tip receptances H, L, N, P by RCSA (deprecated).
+
+    .. deprecated:: 0.2
+        Removed in 0.3; use ``tool_tip_frf(assembly, spindle, output="receptances", ...)``.
+
+    Parameters
+    ----------
+    assembly : tooling.ToolAssembly
+        Holder, tool and stick-out.
+    spindle : ReceptanceSet
+        Spindle-nose receptances at the gauge line.
+    spindle_joint, tool_joint : Joint, optional
+        Taper joint and holder-tool joint (default rigid).
+    loss_factor : float, optional
+        Structural damping of holder and tool.
+    max_element_length : float, optional
+        Largest beam element (m).
+
+    Returns
+    -------
+    ReceptanceSet
+        H, L, N, P at the tool tip.
+    """
+    warnings.warn(_deprecation("tool_tip_receptances", "tool_tip_frf(assembly, base, "
+                               "output='receptances')"), DeprecationWarning, stacklevel=2)
+    _check_joints(spindle_joint, tool_joint)
+    return _tip_one_plane(assembly, spindle, spindle_joint, tool_joint, loss_factor,
+                          max_element_length, field="spindle")
+
+
+def tool_tip_speed_frf(assembly, rpm, spindle_x, spindle_y=None, *,
+                       spindle_joint: Joint | None = None, tool_joint: Joint | None = None,
+                       loss_factor: float = 0.0, max_element_length: float = 0.005,
+                       n_modes: int | None = None):
+    """Tool-tip FRFs per rpm from one-plane nose sets per rpm (deprecated).
+
+    .. deprecated:: 0.2
+        Removed in 0.3; use ``tool_tip_frf(assembly, spindle_x, base_y=spindle_y, rpm=rpm, ...)``.
+
+    Parameters
+    ----------
+    assembly : tooling.ToolAssembly
+        Holder, tool and stick-out.
+    rpm : array_like, shape (n_rpm,)
+        Spindle speeds (rev/min), increasing.
+    spindle_x, spindle_y : sequence of ReceptanceSet
+        Nose sets in x and y, one per rpm (``spindle_y`` defaults to ``spindle_x``).
+    spindle_joint, tool_joint, loss_factor, max_element_length, n_modes : optional
+        As for :func:`tool_tip_frf`.
+
+    Returns
+    -------
+    SpeedDependentFRF
+    """
+    warnings.warn(_deprecation("tool_tip_speed_frf", "tool_tip_frf(assembly, base, rpm=rpm, "
+                               "base_y=...)"), DeprecationWarning, stacklevel=2)
+    _check_joints(spindle_joint, tool_joint)
+    return _tip_per_plane_speeds(assembly, rpm, spindle_x, spindle_y, spindle_joint, tool_joint,
+                                 loss_factor, max_element_length, n_modes,
+                                 fields=("spindle_x", "spindle_y"),
+                                 set_fields=("spindle", "spindle"))
+
+
 def tool_tip_speed_frf_planes(assembly, rpm, freq_hz, nose, *, axes: str = "spindle",
                               spindle_joint: Joint | None = None,
                               tool_joint: Joint | None = None, loss_factor: float = 0.0,
                               max_element_length: float = 0.005, gyroscopic: bool = True,
                               centrifugal: bool = False):
-    """Tool-tip FRFs per rpm by RCSA in both bending planes, from 4 x 4 nose receptances.
+    """Tool-tip FRFs per rpm in both planes from 4 x 4 nose receptances (deprecated).
 
-    Holder and tool are spinning free-free beams (:class:`BeamModel` with ``planes=2``); the
-    nose receptances carry the spindle's own speed effects and y-z cross terms.
+    .. deprecated:: 0.2
+        Removed in 0.3; use ``tool_tip_frf(assembly, TwoPlaneReceptances(rpm, freq_hz, nose,
+        axes=axes, gyroscopic=gyroscopic, centrifugal=centrifugal), ...)``.
 
     Parameters
     ----------
@@ -794,65 +1162,42 @@ def tool_tip_speed_frf_planes(assembly, rpm, freq_hz, nose, *, axes: str = "spin
     freq_hz : array_like, shape (n_freq,)
         Frequencies (Hz), > 0.
     nose : array_like, complex, shape (n_rpm, n_freq, 4, 4)
-        Nose receptances between (v, w, theta_y, theta_z) (m/N, 1/N, rad/(N m)).
+        Nose receptances between (v, w, theta_y, theta_z).
     axes : {'spindle', 'rcsa'}, optional
-        Axes of ``nose``: ``'spindle'`` (default) the spindle model's (x from the nose into
-        the spindle, theta_z = dv/dx, theta_y = -dw/dx, spin +rpm about +x); ``'rcsa'`` x from
-        the spindle into the tool (the holder/tool beam's axes, spin -rpm about +x).
+        Axes of ``nose`` (default the spindle model's), see :class:`TwoPlaneReceptances`.
     spindle_joint, tool_joint, loss_factor, max_element_length : optional
-        As for :func:`tool_tip_receptances`.
+        As for :func:`tool_tip_frf`.
     gyroscopic, centrifugal : bool, optional
         Gyroscopic and spin-softening matrices of the holder and tool beams.
 
     Returns
     -------
     SpeedDependentFRF
-        Tool-tip receptances (n_rpm, n_freq, 2, 2) in the spindle's y, z (the stability
-        frame's x, y), cross terms included (m/N).
     """
-
-    if axes not in ("spindle", "rcsa"):
-        raise InputError("axes", axes, "'spindle' or 'rcsa'")
-    f = val.finite_array("freq_hz", freq_hz, ndim=1, positive=True, increasing=True)
-    r = val.finite_array("rpm", rpm, ndim=1, non_negative=True, increasing=True)
-    Y = val.finite_array("nose", nose, dtype=np.complex128)
-    if Y.shape != (r.size, f.size, 4, 4):
-        raise InputError("nose", f"array of shape {Y.shape}", f"shape ({r.size}, {f.size}, 4, 4)")
-    if axes == "spindle":
-        Y = _T4 @ Y @ _T4
-    kw = dict(max_element_length=max_element_length, loss_factor=loss_factor, planes=2)
-    if tool_joint is None or tool_joint.rigid:
-        models = [BeamModel(assembly.sections(), [0.0, assembly.tip_x], **kw)]
-        conns = []
-    else:
-        models = [BeamModel(assembly.holder_sections(), [0.0, assembly.holder_face_x], **kw),
-                  BeamModel(assembly.tool_sections(), [0.0, assembly.stick_out], **kw)]
-        conns = [(1, 1, 2, 0, tool_joint)]
-    omega = 2 * np.pi * f
-    values = np.empty((r.size, f.size, 2, 2), dtype=complex)
-    for i, rpm_i in enumerate(r):
-        beams = [m.receptances(f, -float(rpm_i), gyroscopic=gyroscopic, centrifugal=centrifugal)
-                 for m in models]
-        Yc = couple([Y[i]] + beams, [(0, 0, 1, 0, spindle_joint)] + conns, omega, dofs=4)
-        tip = 4 + sum(B.shape[1] for B in beams[:-1]) + 4
-        H = Yc[:, tip:tip + 2, tip:tip + 2]                 # (v', w') at the tip
-        values[i] = _T4[:2, :2] @ H @ _T4[:2, :2]           # back to spindle y, z
-    return SpeedDependentFRF(r, f, values, point="tool_tip")
+    warnings.warn(_deprecation("tool_tip_speed_frf_planes", "tool_tip_frf(assembly, "
+                               "TwoPlaneReceptances(rpm, freq_hz, nose, axes=...))"),
+                  DeprecationWarning, stacklevel=2)
+    try:
+        base = TwoPlaneReceptances(rpm, freq_hz, nose, axes=axes, gyroscopic=gyroscopic,
+                                   centrifugal=centrifugal)
+    except InputError as exc:
+        if exc.field != "matrix":
+            raise
+        raise InputError("nose", exc.value, exc.allowed) from None
+    _check_joints(spindle_joint, tool_joint)
+    return _tip_two_planes(assembly, base, spindle_joint, tool_joint, loss_factor,
+                           max_element_length)
 
 
 def spindle_tool_tip_speed_frf(spindle, freq_hz, rpm, *, assembly=None, preload: float = 900.0,
                                spindle_joint: Joint | None = None,
                                tool_joint: Joint | None = None, loss_factor: float = 0.0,
                                max_element_length: float = 0.005):
-    """Tool-tip FRFs of a :class:`spindle_dyn.Spindle` with any holder and tool, by RCSA in
-    both bending planes at every speed.
+    """Tool-tip FRFs of a Spindle with any holder and tool, both planes per rpm (deprecated).
 
-    The base is the spindle with the holder taper fitted (see
-    :func:`spindle_base_receptances`), 4 x 4 at the nose (v, w, theta_y, theta_z) including its
-    gyroscopic cross terms; holder and tool are spinning free-free beams with their own
-    gyroscopic (and, when the spindle's switches include it, centrifugal) matrices
-    (:func:`tool_tip_speed_frf_planes`). So a new tool or stick-out needs one spindle solve
-    per speed, not a new spindle model.
+    .. deprecated:: 0.2
+        Removed in 0.3; use ``tool_tip_frf(assembly, spindle_base_receptances(
+        spindle.with_tool(assembly), freq_hz, rpm, direction="both", preload=preload), ...)``.
 
     Parameters
     ----------
@@ -866,29 +1211,58 @@ def spindle_tool_tip_speed_frf(spindle, freq_hz, rpm, *, assembly=None, preload:
         Holder, tool and stick-out; default ``spindle.tool``.
     preload : float, optional
         Preload (N) for the operating points.
-    spindle_joint, tool_joint : Joint, optional
-        Taper joint and holder-tool joint (default rigid).
-    loss_factor : float, optional
-        Structural damping of holder and tool.
-    max_element_length : float, optional
-        Largest beam element of holder and tool (m).
+    spindle_joint, tool_joint, loss_factor, max_element_length : optional
+        As for :func:`tool_tip_frf`.
 
     Returns
     -------
     SpeedDependentFRF
-        Tool-tip receptances (n_rpm, n_freq, 2, 2) in the stability frame (x = spindle y,
-        y = spindle z), cross terms included (m/N).
     """
+    warnings.warn(_deprecation("spindle_tool_tip_speed_frf", "tool_tip_frf(assembly, "
+                               "spindle_base_receptances(spindle.with_tool(assembly), freq_hz, "
+                               "rpm, direction='both'))"), DeprecationWarning, stacklevel=2)
     asm = spindle.tool if assembly is None else assembly
     if asm is None:
         raise InputError("assembly", None, "a tooling.ToolAssembly (the spindle has no tool)")
-    f = val.finite_array("freq_hz", freq_hz, ndim=1, positive=True, increasing=True)
-    r = val.finite_array("rpm", rpm, ndim=1, non_negative=True, increasing=True)
-    base = spindle if assembly is None else spindle.with_tool(asm)
-    nose = np.stack([_base_matrix4(base, f, float(x), preload) for x in r])
-    sw = spindle.switches
-    return tool_tip_speed_frf_planes(asm, r, f, nose, axes="rcsa", spindle_joint=spindle_joint,
-                                     tool_joint=tool_joint, loss_factor=loss_factor,
-                                     max_element_length=max_element_length,
-                                     gyroscopic=sw.shaft_gyroscopic,
-                                     centrifugal=sw.shaft_centrifugal)
+    source = spindle if assembly is None else spindle.with_tool(asm)
+    base = spindle_base_receptances(source, freq_hz, rpm, direction="both", preload=preload)
+    _check_joints(spindle_joint, tool_joint)
+    return _tip_two_planes(asm, base, spindle_joint, tool_joint, loss_factor, max_element_length)
+
+
+def spindle_nose_receptances(rotor, x: float, freq_hz, rpm: float = 0.0, *, beam=None,
+                             direction: str = "y", **frf_options) -> ReceptanceSet:
+    """Spindle-nose receptances H, L, N, P of a Rotor at position x (deprecated).
+
+    .. deprecated:: 0.2
+        Removed in 0.3; use ``spindle_base_receptances(rotor, freq_hz, rpm, x=x, ...)``.
+
+    Parameters
+    ----------
+    rotor : spindle_dyn.Rotor
+        The spindle model (without the holder and tool), its x axis pointing at the tool.
+    x : float
+        Nose position (m) on ``beam``.
+    freq_hz : array_like
+        Frequencies (Hz), > 0.
+    rpm : float, optional
+        Spindle speed (rev/min).
+    beam : str, optional
+        Beam name (default the first beam).
+    direction : {'y', 'z'}, optional
+        Bending plane.
+    **frf_options
+        Passed to ``rotor.frf`` (``method``, ``modal_damping``, ``n_basis``).
+
+    Returns
+    -------
+    ReceptanceSet
+    """
+    warnings.warn(_deprecation("spindle_nose_receptances", "spindle_base_receptances(rotor, "
+                               "freq_hz, rpm, x=x)"), DeprecationWarning, stacklevel=2)
+    if direction not in ("y", "z"):
+        raise InputError("direction", direction, "'y' or 'z'")
+    if not hasattr(rotor, "frf") or _is_spindle(rotor):
+        raise InputError("rotor", type(rotor).__name__, "a spindle_dyn.Rotor with .frf")
+    return spindle_base_receptances(rotor, freq_hz, rpm, direction=direction, x=x, beam=beam,
+                                    **frf_options)
