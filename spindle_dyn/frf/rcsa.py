@@ -97,6 +97,7 @@ from spindle_dyn.frf.speed_dependent import SpeedDependentFRF
 from spindle_dyn.frf.types import FRF, FRFMatrix
 from spindle_dyn.rotor.beam import element_matrices
 from spindle_dyn.rotor.material import Material
+from spindle_dyn.rotor.rotor import Rotor
 
 __all__ = ["ReceptanceSet", "TwoPlaneReceptances", "Joint", "BeamModel", "couple",
            "spindle_base_receptances", "tool_tip_frf", "inverse_rcsa",
@@ -1016,8 +1017,9 @@ def spindle_base_receptances(source, freq_hz, rpm=0.0, *, direction: str = "y", 
     Parameters
     ----------
     source : spindle_dyn.Spindle or spindle_dyn.Rotor
-        The spindle (its tool, if any, supplies the taper shank) or a rotor model without the
-        holder and tool.
+        The spindle (its tool, if any, supplies the taper shank; recognised by its
+        ``with_tool`` and ``operating_point`` methods) or a rotor model without the holder
+        and tool.
     freq_hz : array_like, shape (n_freq,)
         Frequencies (Hz), > 0, strictly increasing.
     rpm : float or array_like, optional
@@ -1063,7 +1065,7 @@ def spindle_base_receptances(source, freq_hz, rpm=0.0, *, direction: str = "y", 
         sw = source.switches
         return TwoPlaneReceptances(r, f, nose, gyroscopic=sw.shaft_gyroscopic,
                                    centrifugal=sw.shaft_centrifugal, label=f"{source.name} nose")
-    if hasattr(source, "frf"):
+    if isinstance(source, Rotor):
         if preload is not None:
             raise InputError("preload", preload, "None for a Rotor (its bearings are linear)")
         if direction == "both":
@@ -1262,7 +1264,7 @@ def spindle_nose_receptances(rotor, x: float, freq_hz, rpm: float = 0.0, *, beam
                                "freq_hz, rpm, x=x)"), DeprecationWarning, stacklevel=2)
     if direction not in ("y", "z"):
         raise InputError("direction", direction, "'y' or 'z'")
-    if not hasattr(rotor, "frf") or _is_spindle(rotor):
+    if not hasattr(rotor, "frf"):
         raise InputError("rotor", type(rotor).__name__, "a spindle_dyn.Rotor with .frf")
-    return spindle_base_receptances(rotor, freq_hz, rpm, direction=direction, x=x, beam=beam,
-                                    **frf_options)
+    f = val.finite_array("freq_hz", freq_hz, ndim=1, positive=True, increasing=True)
+    return _rotor_base(rotor, x, f, rpm, beam, direction, frf_options)
