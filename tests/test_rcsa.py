@@ -1,6 +1,12 @@
-"""Receptance coupling (spindle_dyn.frf.rcsa) against finite elements and closed forms."""
+"""Receptance coupling (spindle_dyn.frf.rcsa) against finite elements and closed forms.
+
+The entry points are ``spindle_base_receptances``, ``tool_tip_frf``, ``couple`` and
+``inverse_rcsa``; the other RCSA names of release 0.1 are deprecated wrappers, checked at the
+end of this file (they warn and give the new entry points' results bit for bit).
+"""
 
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -148,7 +154,7 @@ def test_tool_tip_frf_of_holder_and_tool():
     f = np.linspace(50.0, 6000.0, 300)
     nose = _spindle_nose(f)
     asm = _assembly()
-    tip = sd.tool_tip_receptances(asm, nose, loss_factor=0.002)
+    tip = sd.tool_tip_frf(asm, nose, loss_factor=0.002, output="receptances")
     # same result from one beam assembled by hand (holder sections + tool) coupled to the nose
     beam = BeamModel(asm.sections(), [0.0, asm.tip_x], loss_factor=0.002)
     Yc = couple([nose.matrix, beam.receptances(f)], [(0, 0, 1, 0, None)])
@@ -171,7 +177,7 @@ def test_tool_tip_per_rpm_matches_single_speed_coupling():
     sets = [sd.ReceptanceSet.from_matrix(f, base.matrix * s, label=f"{r} rpm")
             for s, r in zip((1.0, 1.1, 1.25), (0, 10000, 20000))]
     asm = _assembly()
-    sdf = sd.tool_tip_speed_frf(asm, [0.0, 10000.0, 20000.0], sets, loss_factor=0.002)
+    sdf = sd.tool_tip_frf(asm, sets, rpm=[0.0, 10000.0, 20000.0], loss_factor=0.002)
     assert sdf.values.shape == (3, f.size, 2, 2)
     for i, s in enumerate(sets):
         one = sd.tool_tip_frf(asm, s, loss_factor=0.002).values
@@ -191,7 +197,7 @@ def test_bad_input():
     with pytest.raises(sd.InputError, match="freq_hz"):
         sd.ReceptanceSet(np.array([0.0, 1.0]), np.ones(2), np.ones(2), None, np.ones(2))
     with pytest.raises(sd.InputError, match="spindle_x"):
-        sd.tool_tip_speed_frf(_assembly(), [0.0, 1000.0], [_spindle_nose(f)])
+        _old(sd.tool_tip_speed_frf, _assembly(), [0.0, 1000.0], [_spindle_nose(f)])
     with pytest.raises(sd.InputError, match="omega"):
         couple([np.zeros((5, 2, 2), complex), np.eye(2)[None].repeat(5, 0) + 0j],
                [(0, 0, 1, 0, sd.Joint(1e6, 1e3, c_t=5.0))])
@@ -217,7 +223,7 @@ def test_spindle_nose_receptances_from_rotor_match_rcsa_of_the_same_shaft():
     Y = couple([beam.receptances(f), zero, zero], [(0, 0, 1, 0, brg), (0, 1, 2, 0, brg)])
     ref = Y[:, 4:6, 4:6]
     for direction in ("y", "z"):
-        nose = sd.spindle_nose_receptances(rotor, 0.4, f, 0.0, direction=direction, method="direct")
+        nose = sd.spindle_base_receptances(rotor, f, 0.0, x=0.4, direction=direction, method="direct")
         assert np.allclose(nose.matrix, ref, rtol=1e-6, atol=0), direction
 
 
@@ -227,7 +233,7 @@ def test_tool_tip_per_rpm_with_fitted_modal_models():
     f = np.linspace(100.0, 6000.0, 300)
     base = _spindle_nose(f)
     sets = [sd.ReceptanceSet.from_matrix(f, base.matrix * s) for s in (1.0, 1.2)]
-    sdf = sd.tool_tip_speed_frf(_assembly(), [0.0, 10000.0], sets, loss_factor=0.002, n_modes=5)
+    sdf = sd.tool_tip_frf(_assembly(), sets, rpm=[0.0, 10000.0], loss_factor=0.002, n_modes=5)
     for i in range(2):
         h = sdf.values[i, :, 0, 0]
         peaks = f[find_peaks(np.abs(h))[0]]
@@ -283,15 +289,209 @@ def test_two_plane_coupling_at_standstill_equals_per_plane_coupling():
     Y[0, :, 0, 0], Y[0, :, 0, 3], Y[0, :, 3, 0], Y[0, :, 3, 3] = s.h, s.l, s.n, s.p
     Y[0, :, 1, 1], Y[0, :, 1, 2], Y[0, :, 2, 1], Y[0, :, 2, 2] = s.h, -s.l, -s.n, s.p
     asm = _assembly()
-    two = sd.tool_tip_speed_frf_planes(asm, [0.0], f, Y, axes="rcsa", loss_factor=0.002)
+    two = sd.tool_tip_frf(asm, sd.TwoPlaneReceptances([0.0], f, Y, axes="rcsa"), loss_factor=0.002)
     one = sd.tool_tip_frf(asm, s, loss_factor=0.002).values
     assert np.allclose(two.values[0, :, 0, 0], one, rtol=1e-7, atol=0)
     assert np.allclose(two.values[0, :, 1, 1], one, rtol=1e-7, atol=0)
     assert np.abs(two.values[0, :, 0, 1]).max() < 1e-9 * np.abs(one).max()
     # the same nose in the spindle's axes (x into the spindle) gives the same tip
     T = np.diag([1.0, -1.0, 1.0, -1.0])
-    again = sd.tool_tip_speed_frf_planes(asm, [0.0], f, T @ Y @ T, axes="spindle",
-                                         loss_factor=0.002)
+    again = sd.tool_tip_frf(asm, sd.TwoPlaneReceptances([0.0], f, T @ Y @ T, axes="spindle"),
+                            loss_factor=0.002)
     assert np.allclose(again.values, two.values, rtol=1e-12, atol=0)
     with pytest.raises(sd.InputError, match="nose"):
-        sd.tool_tip_speed_frf_planes(asm, [0.0, 100.0], f, Y)
+        _old(sd.tool_tip_speed_frf_planes, asm, [0.0, 100.0], f, Y)
+
+
+# ---------------------------------------------------------------------------- entry points
+def _old(fn, *args, **kwargs):
+    """Call an RCSA name of release 0.1: it must warn that it goes in 0.3 and name its successor."""
+    with pytest.warns(DeprecationWarning, match=rf"^{fn.__name__} is deprecated and will be "
+                                                r"removed in chatterkit 0\.3; use "):
+        return fn(*args, **kwargs)
+
+
+def _same_bits(a, b):
+    a, b = np.asarray(a), np.asarray(b)
+    return a.shape == b.shape and a.dtype == b.dtype and a.tobytes() == b.tobytes()
+
+
+def _two_plane_nose(f, scales=(1.0,)):
+    """An axisymmetric 4 x 4 nose in RCSA axes from the one-plane base, with a small y-z term."""
+    s = _spindle_nose(f)
+    Y = np.zeros((len(scales), f.size, 4, 4), dtype=complex)
+    for i, c in enumerate(scales):
+        Y[i, :, 0, 0], Y[i, :, 0, 3], Y[i, :, 3, 0], Y[i, :, 3, 3] = c * s.h, c * s.l, c * s.n, c * s.p
+        Y[i, :, 1, 1], Y[i, :, 1, 2], Y[i, :, 2, 1], Y[i, :, 2, 2] = c * s.h, -c * s.l, -c * s.n, c * s.p
+        Y[i, :, 0, 1] = Y[i, :, 1, 0] = 0.01 * (c - 1.0) * s.h
+    return Y
+
+
+def test_tool_tip_frf_result_follows_the_base():
+    f = np.linspace(100.0, 6000.0, 120)
+    nx = _spindle_nose(f)
+    ny = sd.ReceptanceSet.from_matrix(f, nx.matrix * 1.1)
+    asm = _assembly()
+    one = sd.tool_tip_frf(asm, nx, loss_factor=0.002)
+    assert isinstance(one, sd.FRF) and one.form == "receptance"
+    tip = sd.tool_tip_frf(asm, nx, loss_factor=0.002, output="receptances")
+    assert isinstance(tip, sd.ReceptanceSet) and _same_bits(tip.frf().values, one.values)
+    both = sd.tool_tip_frf(asm, nx, base_y=ny, loss_factor=0.002)
+    assert isinstance(both, sd.FRFMatrix)
+    assert _same_bits(both.xx, one.values)
+    assert _same_bits(both.yy, sd.tool_tip_frf(asm, ny, loss_factor=0.002).values)
+    assert not np.any(both.xy) and not np.any(both.yx)
+    speeds = sd.tool_tip_frf(asm, [nx, ny], base_y=[ny, nx], rpm=[0.0, 5000.0], loss_factor=0.002)
+    assert isinstance(speeds, sd.SpeedDependentFRF) and speeds.point == "tool_tip"
+    assert np.allclose(speeds.values[1, :, 0, 0], both.yy, rtol=1e-10, atol=0)
+    assert np.allclose(speeds.values[1, :, 1, 1], both.xx, rtol=1e-10, atol=0)
+    two = sd.tool_tip_frf(asm, sd.TwoPlaneReceptances([0.0, 5000.0], f, _two_plane_nose(f, (1.0, 1.1))),
+                          loss_factor=0.002)
+    assert isinstance(two, sd.SpeedDependentFRF) and two.values.shape == (2, f.size, 2, 2)
+    assert np.abs(two.values[1, :, 0, 1]).max() > 1e-4 * np.abs(two.values[1, :, 0, 0]).max()
+    # the new entry points are the same objects from spindle_dyn, spindle_dyn.frf and the module
+    import spindle_dyn.frf as frf
+    import spindle_dyn.frf.rcsa as rcsa
+
+    for name in ("spindle_base_receptances", "tool_tip_frf", "couple", "inverse_rcsa",
+                 "ReceptanceSet", "TwoPlaneReceptances", "Joint", "BeamModel"):
+        assert getattr(sd, name) is getattr(frf, name) is getattr(rcsa, name), name
+
+
+def test_two_plane_receptances_planes_frame_and_plot():
+    f = np.linspace(100.0, 6000.0, 30)
+    s = _spindle_nose(f)
+    base = sd.TwoPlaneReceptances([0.0, 8000.0], f, _two_plane_nose(f, (1.0, 1.2)), label="nose")
+    for direction in ("y", "z"):
+        p = base.plane(direction, 0)
+        for name in ("h", "l", "n", "p"):
+            assert _same_bits(getattr(p, name), getattr(s, name)), (direction, name)
+    assert np.allclose(base.plane("y", 1).matrix, 1.2 * s.matrix, rtol=1e-15, atol=0)
+    T = np.diag([1.0, -1.0, 1.0, -1.0])
+    again = sd.TwoPlaneReceptances(base.rpm, f, T @ base.matrix @ T, axes="spindle")
+    assert np.array_equal(again.matrix, base.matrix)
+    assert not base.matrix.flags.writeable and np.allclose(base.omega, 2 * np.pi * f)
+    frame = base.to_frame()
+    assert frame.shape == (2 * f.size, 2 + 32)
+    assert np.array_equal(frame["v_theta_z_real"].to_numpy()[f.size:], base.matrix[1, :, 0, 3].real)
+    artists = base.plot()
+    assert len(artists) == 4 and artists[0].axes is artists[2].axes
+
+
+def test_new_entry_points_reject_bad_input_naming_the_field():
+    f = np.linspace(100.0, 6000.0, 20)
+    nose = _spindle_nose(f)
+    other = sd.ReceptanceSet.from_matrix(f[:-1], nose.matrix[:-1])
+    two = sd.TwoPlaneReceptances([0.0], f, _two_plane_nose(f))
+    asm = _assembly()
+    k = 3e8
+    rotor = sd.Rotor(sd.Shaft(sections=[(0.4, 0.07, 0.035)], material=STEEL_SD, max_element_length=0.02),
+                     bearings=[sd.LinearBearing(x=0.06, kyy=k, kzz=k)], gyroscopic=False)
+    spindle = sd.examples.seed_spindle(tool=True)
+    cases = [
+        ("output", lambda: sd.tool_tip_frf(asm, nose, output="matrix")),
+        ("output", lambda: sd.tool_tip_frf(asm, nose, base_y=nose, output="receptances")),
+        ("base", lambda: sd.tool_tip_frf(asm, nose.matrix)),
+        ("base", lambda: sd.tool_tip_frf(asm, spindle)),
+        ("base", lambda: sd.tool_tip_frf(asm, [nose, nose.matrix], rpm=[0.0, 1.0])),
+        ("base", lambda: sd.tool_tip_frf(asm, [nose], rpm=[0.0, 1.0])),
+        ("rpm", lambda: sd.tool_tip_frf(asm, [nose, nose])),
+        ("rpm", lambda: sd.tool_tip_frf(asm, nose, rpm=[0.0])),
+        ("rpm", lambda: sd.tool_tip_frf(asm, [nose, nose], rpm=[1000.0, 0.0])),
+        ("rpm", lambda: sd.tool_tip_frf(asm, two, rpm=[0.0])),
+        ("base_y", lambda: sd.tool_tip_frf(asm, two, base_y=nose)),
+        ("base_y", lambda: sd.tool_tip_frf(asm, nose, base_y=[nose])),
+        ("base_y", lambda: sd.tool_tip_frf(asm, [nose], base_y=nose, rpm=[0.0])),
+        ("base_y.freq_hz", lambda: sd.tool_tip_frf(asm, nose, base_y=other)),
+        ("base.freq_hz", lambda: sd.tool_tip_frf(asm, [nose, other], rpm=[0.0, 1.0])),
+        ("n_modes", lambda: sd.tool_tip_frf(asm, nose, n_modes=3)),
+        ("n_modes", lambda: sd.tool_tip_frf(asm, [nose], rpm=[0.0], n_modes=0)),
+        ("spindle_joint", lambda: sd.tool_tip_frf(asm, nose, spindle_joint=(1e8, 1e5))),
+        ("tool_joint", lambda: sd.tool_tip_frf(asm, two, tool_joint=1e8)),
+        ("loss_factor", lambda: sd.tool_tip_frf(asm, nose, loss_factor=-0.01)),
+        ("max_element_length", lambda: sd.tool_tip_frf(asm, [nose], rpm=[0.0], max_element_length=0.0)),
+        ("assembly", lambda: sd.tool_tip_frf(None, nose)),
+        ("assembly", lambda: sd.tool_tip_frf("tool", two)),
+        ("direction", lambda: sd.spindle_base_receptances(spindle, f, direction="x")),
+        ("freq_hz", lambda: sd.spindle_base_receptances(spindle, [100.0, 50.0])),
+        ("rpm", lambda: sd.spindle_base_receptances(spindle, f, rpm=[0.0, 1000.0], direction="y")),
+        ("rpm", lambda: sd.spindle_base_receptances(spindle, f, rpm=[1000.0, 0.0], direction="both")),
+        ("x", lambda: sd.spindle_base_receptances(spindle, f, x=0.1)),
+        ("beam", lambda: sd.spindle_base_receptances(spindle, f, beam="shaft")),
+        ("method", lambda: sd.spindle_base_receptances(spindle, f, method="direct")),
+        ("preload", lambda: sd.spindle_base_receptances(spindle, f, preload=np.nan)),
+        ("x", lambda: sd.spindle_base_receptances(rotor, f)),
+        ("x", lambda: sd.spindle_base_receptances(rotor, f, x=np.inf)),
+        ("rpm", lambda: sd.spindle_base_receptances(rotor, f, rpm=np.nan, x=0.4)),
+        ("preload", lambda: sd.spindle_base_receptances(rotor, f, x=0.4, preload=900.0)),
+        ("direction", lambda: sd.spindle_base_receptances(rotor, f, x=0.4, direction="both")),
+        ("source", lambda: sd.spindle_base_receptances(nose, f)),
+        ("matrix", lambda: sd.TwoPlaneReceptances([0.0, 1.0], f, _two_plane_nose(f))),
+        ("rpm", lambda: sd.TwoPlaneReceptances([-1.0], f, _two_plane_nose(f))),
+        ("freq_hz", lambda: sd.TwoPlaneReceptances([0.0], f[::-1], _two_plane_nose(f))),
+        ("axes", lambda: sd.TwoPlaneReceptances([0.0], f, _two_plane_nose(f), axes="tool")),
+        ("gyroscopic", lambda: sd.TwoPlaneReceptances([0.0], f, _two_plane_nose(f), gyroscopic="yes")),
+        ("direction", lambda: two.plane("x")),
+        ("index", lambda: two.plane("y", 1)),
+    ]
+    for field, call in cases:
+        with pytest.raises(sd.InputError) as info:
+            call()
+        assert info.value.field == field, (field, str(info.value))
+        assert str(info.value).startswith(f"{field} = ") and "allowed: " in str(info.value)
+
+
+def test_names_of_release_0_1_warn_and_equal_the_new_entry_points_bit_for_bit():
+    import spindle_dyn.frf.rcsa as rcsa
+
+    f = np.linspace(100.0, 6000.0, 120)
+    nose = _spindle_nose(f)
+    asm = _assembly()
+    joints = dict(spindle_joint=sd.Joint(5e8, 2e6, 10.0, 0.1), tool_joint=sd.Joint(2e7, 5e3, 3.0, 0.01))
+    # importable from the package and from the module, the same object
+    for name in ("tool_tip_receptances", "tool_tip_speed_frf", "tool_tip_speed_frf_planes",
+                 "spindle_tool_tip_speed_frf", "spindle_nose_receptances"):
+        assert getattr(sd, name) is getattr(rcsa, name), name
+    # tool_tip_receptances -> tool_tip_frf(..., output="receptances")
+    old = _old(sd.tool_tip_receptances, asm, nose, loss_factor=0.002, **joints)
+    new = sd.tool_tip_frf(asm, nose, loss_factor=0.002, output="receptances", **joints)
+    assert _same_bits(old.matrix, new.matrix) and old.label == new.label
+    # tool_tip_speed_frf -> tool_tip_frf(base, rpm=..., base_y=...)
+    rpm = [0.0, 10000.0]
+    sx = [sd.ReceptanceSet.from_matrix(f, nose.matrix * c) for c in (1.0, 1.2)]
+    sy = [sd.ReceptanceSet.from_matrix(f, nose.matrix * c) for c in (1.1, 1.3)]
+    old = _old(sd.tool_tip_speed_frf, asm, rpm, sx, sy, loss_factor=0.002, **joints)
+    new = sd.tool_tip_frf(asm, sx, base_y=sy, rpm=rpm, loss_factor=0.002, **joints)
+    assert _same_bits(old.values, new.values) and _same_bits(old.rpm, new.rpm)
+    old = _old(rcsa.tool_tip_speed_frf, asm, rpm, sx, loss_factor=0.002, n_modes=5)
+    new = sd.tool_tip_frf(asm, sx, rpm=rpm, loss_factor=0.002, n_modes=5)
+    assert _same_bits(old.values, new.values)
+    for a, b in zip(old.modal, new.modal):
+        assert _same_bits(a.freq_hz, b.freq_hz) and _same_bits(a.receptance(f), b.receptance(f))
+    # tool_tip_speed_frf_planes -> tool_tip_frf(TwoPlaneReceptances(...))
+    Y = _two_plane_nose(f, (1.0, 1.1))
+    T = np.diag([1.0, -1.0, 1.0, -1.0])
+    for axes, nose4 in (("rcsa", Y), ("spindle", T @ Y @ T)):
+        old = _old(sd.tool_tip_speed_frf_planes, asm, rpm, f, nose4, axes=axes, loss_factor=0.002,
+                   centrifugal=True, **joints)
+        new = sd.tool_tip_frf(asm, sd.TwoPlaneReceptances(rpm, f, nose4, axes=axes, centrifugal=True),
+                              loss_factor=0.002, **joints)
+        assert _same_bits(old.values, new.values), axes
+    # spindle_nose_receptances -> spindle_base_receptances(rotor, ..., x=...)
+    k = 3e8
+    rotor = sd.Rotor(sd.Shaft(sections=[(0.4, 0.07, 0.035)], material=STEEL_SD, max_element_length=0.02),
+                     bearings=[sd.LinearBearing(x=0.06, kyy=k, kzz=k), sd.LinearBearing(x=0.30, kyy=k, kzz=k)],
+                     modal_damping=0.01, outputs=[0.06, 0.30])
+    for direction in ("y", "z"):
+        old = _old(sd.spindle_nose_receptances, rotor, 0.4, f, 9000.0, direction=direction)
+        new = sd.spindle_base_receptances(rotor, f, 9000.0, x=0.4, direction=direction)
+        assert _same_bits(old.matrix, new.matrix) and old.label == new.label, direction
+    # the 0.1 keyword name of the base still works, with a warning
+    with pytest.warns(DeprecationWarning, match=r"tool_tip_frf\(spindle=\.\.\.\) is deprecated .* "
+                                                r"use tool_tip_frf\(base=\.\.\.\)"):
+        old = sd.tool_tip_frf(assembly=asm, spindle=nose)
+    assert _same_bits(old.values, sd.tool_tip_frf(asm, nose).values)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", DeprecationWarning)      # the new names never warn
+        sd.tool_tip_frf(asm, nose)
+        sd.spindle_base_receptances(rotor, f, x=0.4)

@@ -10,6 +10,8 @@ The spindle model's x axis points from the nose into the spindle, RCSA's from th
 the tool: the cross receptances L and N change sign.
 """
 
+import warnings
+
 import numpy as np
 import pytest
 from scipy.signal import find_peaks
@@ -74,7 +76,7 @@ def test_two_plane_rcsa_with_spinning_tool_vs_full_fe_at_speed():
     # holder/tool beams: the 12,000 rpm peaks now agree to the standstill accuracy (measured
     # max 0.61 %, against 2.5 % for the per-plane coupling above)
     full = sd.examples.seed_spindle(tool=True).with_damping(0.02)
-    sdf = sd.spindle_tool_tip_speed_frf(full, F, [0.0, 12000.0])
+    sdf = sd.tool_tip_frf(full.tool, sd.spindle_base_receptances(full, F, [0.0, 12000.0], direction="both"))
     assert sdf.values.shape == (2, F.size, 2, 2)
     for i, rpm in enumerate((0.0, 12000.0)):
         ref = full.operating_point(rpm=rpm).linear().receptance_matrix(F, "tool_tip")
@@ -86,3 +88,39 @@ def test_two_plane_rcsa_with_spinning_tool_vs_full_fe_at_speed():
     xx0 = np.abs(sdf.values[0, :, 0, 0]).max()
     assert np.abs(sdf.values[0, :, 0, 1]).max() < 1e-6 * xx0
     assert np.abs(sdf.values[1, :, 0, 1]).max() > 1e-3 * xx0
+
+
+def test_two_plane_base_is_the_one_plane_base_in_both_planes():
+    # the 4 x 4 base (operating_point.linear().receptance) and the one-plane base
+    # (operating_point.frf) of the same spindle agree plane by plane (measured 1.1e-12)
+    sp = sd.examples.seed_spindle(tool=True)
+    f = np.linspace(200.0, 4000.0, 60)
+    both = sd.spindle_base_receptances(sp, f, 0.0, direction="both")
+    assert both.rpm.tolist() == [0.0] and both.matrix.shape == (1, f.size, 4, 4)
+    assert (both.gyroscopic, both.centrifugal) == (sp.switches.shaft_gyroscopic,
+                                                   sp.switches.shaft_centrifugal)
+    for direction in ("y", "z"):
+        one = sd.spindle_base_receptances(sp, f, 0.0, direction=direction)
+        assert np.allclose(both.plane(direction).matrix, one.matrix, rtol=1e-9, atol=0), direction
+
+
+def test_spindle_tool_tip_speed_frf_of_0_1_warns_and_equals_the_two_steps_bit_for_bit():
+    full = sd.examples.seed_spindle(tool=True).with_damping(0.02)
+    f = np.linspace(200.0, 4000.0, 40)
+    rpm = [0.0, 12000.0]
+    opts = dict(spindle_joint=sd.Joint(1e9, 1e7), tool_joint=sd.Joint(3e7, 1e4, 5.0, 0.02),
+                loss_factor=0.003, max_element_length=0.004)
+    asm = sd.examples.seed_tool()
+    with pytest.warns(DeprecationWarning, match=r"^spindle_tool_tip_speed_frf is deprecated and will "
+                                                r"be removed in chatterkit 0\.3; use tool_tip_frf"):
+        old = sd.spindle_tool_tip_speed_frf(full, f, rpm, assembly=asm, preload=700.0, **opts)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", DeprecationWarning)
+        base = sd.spindle_base_receptances(full.with_tool(asm), f, rpm, direction="both", preload=700.0)
+        new = sd.tool_tip_frf(asm, base, **opts)
+    assert old.values.tobytes() == new.values.tobytes() and old.values.shape == new.values.shape
+    # spindle_base_receptances keeps its 0.1 signature; its 0.1 keyword name warns
+    with pytest.warns(DeprecationWarning, match=r"spindle_base_receptances\(spindle=\.\.\.\)"):
+        old = sd.spindle_base_receptances(spindle=full, freq_hz=f, rpm=3000.0, direction="z")
+    new = sd.spindle_base_receptances(full, f, 3000.0, direction="z")
+    assert old.matrix.tobytes() == new.matrix.tobytes()
