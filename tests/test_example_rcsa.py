@@ -19,3 +19,15 @@ def test_tool_tip_rcsa_example():
     model = ns["model"]
     assert np.min(np.abs(model.freq_hz - dom[0.060])) / dom[0.060] < 0.01
     assert model.fit.relative_error < 0.1
+    # over speed: at standstill the two-plane coupling (spinning-beam model at 0 rpm) gives the
+    # one-plane FRF in both directions; at 12,000 rpm the tool mode is lower and it still drops
+    # with the stick-out
+    f = ns["SPEED_FREQ_HZ"]
+    for s in so:
+        sdf = ns["speed_frfs"][s]
+        assert sdf.values.shape == (2, f.size, 2, 2) and sdf.rpm.tolist() == [0.0, 12000.0]
+        for a in (0, 1):
+            assert np.allclose(sdf.values[0, :, a, a], ns["tip_frfs"][s].values[::4], rtol=1e-6, atol=0)
+    fast = [f[np.argmax(np.abs(ns["speed_frfs"][s].values[1, :, 0, 0]))] for s in so]
+    assert fast[0] > fast[1] > fast[2]
+    assert all(fast[i] < dom[s] for i, s in enumerate(so))
