@@ -48,9 +48,9 @@ def main():
     n_rpm = 20
     sets = [sd.ReceptanceSet.from_matrix(fr, nose.matrix * (1 + 0.01 * i)) for i in range(n_rpm)]
     rpm = np.linspace(0.0, 20000.0, n_rpm)
-    t_speed = best(lambda: sd.tool_tip_speed_frf(asm, rpm, sets, loss_factor=0.002), repeat=2)
+    t_speed = best(lambda: sd.tool_tip_frf(asm, sets, rpm=rpm, loss_factor=0.002), repeat=2)
     t_base = best(lambda: [sd.tool_tip_frf(asm, s, loss_factor=0.002) for s in sets], repeat=2)
-    print(f"tool_tip_speed_frf, {n_rpm} rpm x 2000 frequencies: {t_speed * 1e3:.1f} ms "
+    print(f"tool_tip_frf(sets, rpm=...), {n_rpm} rpm x 2000 frequencies: {t_speed * 1e3:.1f} ms "
           f"(baseline: one tool_tip_frf per rpm {t_base * 1e3:.1f} ms, ratio {t_base / t_speed:.1f}x)")
 
 
