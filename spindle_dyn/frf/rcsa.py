@@ -1106,7 +1106,6 @@ def tool_tip_receptances(assembly, spindle: ReceptanceSet, *, spindle_joint: Joi
     """
     warnings.warn(_deprecation("tool_tip_receptances", "tool_tip_frf(assembly, base, "
                                "output='receptances')"), DeprecationWarning, stacklevel=2)
-    _check_joints(spindle_joint, tool_joint)
     return _tip_one_plane(assembly, spindle, spindle_joint, tool_joint, loss_factor,
                           max_element_length, field="spindle")
 
@@ -1137,7 +1136,6 @@ def tool_tip_speed_frf(assembly, rpm, spindle_x, spindle_y=None, *,
     """
     warnings.warn(_deprecation("tool_tip_speed_frf", "tool_tip_frf(assembly, base, rpm=rpm, "
                                "base_y=...)"), DeprecationWarning, stacklevel=2)
-    _check_joints(spindle_joint, tool_joint)
     return _tip_per_plane_speeds(assembly, rpm, spindle_x, spindle_y, spindle_joint, tool_joint,
                                  loss_factor, max_element_length, n_modes,
                                  fields=("spindle_x", "spindle_y"),
@@ -1186,7 +1184,6 @@ def tool_tip_speed_frf_planes(assembly, rpm, freq_hz, nose, *, axes: str = "spin
         if exc.field != "matrix":
             raise
         raise InputError("nose", exc.value, exc.allowed) from None
-    _check_joints(spindle_joint, tool_joint)
     return _tip_two_planes(assembly, base, spindle_joint, tool_joint, loss_factor,
                            max_element_length)
 
@@ -1228,7 +1225,6 @@ def spindle_tool_tip_speed_frf(spindle, freq_hz, rpm, *, assembly=None, preload:
         raise InputError("assembly", None, "a tooling.ToolAssembly (the spindle has no tool)")
     source = spindle if assembly is None else spindle.with_tool(asm)
     base = spindle_base_receptances(source, freq_hz, rpm, direction="both", preload=preload)
-    _check_joints(spindle_joint, tool_joint)
     return _tip_two_planes(asm, base, spindle_joint, tool_joint, loss_factor, max_element_length)
 
 
