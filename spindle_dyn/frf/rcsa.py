@@ -32,20 +32,24 @@ the inverse problem:
 3. :func:`couple` (any substructures, any joints) and :func:`inverse_rcsa` (a base from three
    tap tests on a blank); :class:`BeamModel` and :class:`Joint` are the pieces they take.
 
-Why this cut. A spindle engineer computes (or measures) the base once, since that is the
-expensive part (one nonlinear spindle solve per speed), and couples every holder, tool and
-stick-out of the library to it, so the base is a value that is computed once and passed
-around, and where it came from (measurement, inverse RCSA, a Rotor, a Spindle) changes how it
-is computed, not what it is. The coupling model then follows from what the base carries, with
-no flag to choose it: one-plane sets cannot carry the gyroscopic y-z cross terms, so holder and
-tool are coupled plane by plane as non-spinning beams (their receptances computed once for all
-speeds); a two-plane base from a spindle model carries them, and holder and tool are coupled in
-both planes as spinning beams, with the speed effects of the model the base came from. One
-tool-tip function, not a second one for speeds, because every option (joints, damping, mesh)
-is the same at one speed and at many, and the base already says whether there are speeds;
-only a list of one-plane sets needs ``rpm`` to name them.
+Why this cut:
 
-Names of release 0.1, served with a :class:`DeprecationWarning` until 0.3::
+- The base is the expensive part (one nonlinear spindle solve per speed) and is reused for every
+  holder, tool and stick-out of a library, so it is a value computed once and passed around.
+  Where it comes from (a measurement, inverse RCSA, a Rotor, a Spindle) changes how it is
+  computed, not what it is: one function makes it.
+- The coupling model follows from what the base carries, with no flag to choose it. One-plane
+  sets cannot carry the gyroscopic y-z cross terms, so holder and tool are coupled plane by
+  plane as non-spinning beams (their receptances computed once for all speeds). A two-plane
+  base from a spindle model carries them, and holder and tool are coupled in both planes as
+  spinning beams, with the speed effects of the model the base came from.
+- One tool-tip function, not a second one for speeds: every option (joints, damping, mesh) is
+  the same at one speed and at many, and the base already says whether there are speeds (only a
+  list of one-plane sets needs ``rpm`` to name them).
+
+The names of release 0.1 and what replaces them; the five replaced names are wrappers that
+warn (:class:`DeprecationWarning`) and give the same numbers until 0.3, and the 0.1 keyword
+``spindle=`` of the two kept names warns the same way::
 
     tool_tip_receptances(asm, s, **kw)           tool_tip_frf(asm, s, output="receptances", **kw)
     tool_tip_frf(asm, s, **kw)                   unchanged (now also both planes and speeds)
