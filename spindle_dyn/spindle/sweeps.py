@@ -15,9 +15,10 @@ from chatterkit import validation as val
 from chatterkit.errors import ConvergenceError, InputError
 from spindle_dyn.frf.speed_dependent import SpeedDependentFRF
 from spindle_dyn.rotor.campbell import CampbellResult, track
+from spindle_dyn.solvers import ContinuationReport, continuation
 from spindle_dyn.spindle.description import SpringPreload
 from spindle_dyn.spindle.operating_point import OperatingPoint
-from spindle_dyn.spindle.statics import NewtonReport, _StepFailed, newton, solve_static
+from spindle_dyn.spindle.statics import solve_at, solve_static
 
 __all__ = ["operating_point", "speed_frf", "campbell", "stiffness_map"]
 
@@ -128,47 +129,50 @@ def _solve(model, rpm, preload, F_ext, switches, q0, tol, rigid_offset=None, col
                 where=f"{first.where}; speed path: {second.where}") from None
 
 
+def _describe_speed_step(n, rpm_from, rpm_to):
+    return f"speed step {n} ({rpm_from:.6g} -> {rpm_to:.6g} rev/min)"
+
+
 def _speed_path(model, rpm, preload, F_ext, switches, tol, rigid_offset, min_step=1.0 / 256):
     """Full loads at standstill, then the speed raised to ``rpm`` with warm starts.
 
     Each speed increment is a Newton solve of the full problem from the previous speed's
     equilibrium and ball states; a failed increment is halved (down to ``min_step`` of
-    ``rpm``).
+    ``rpm``), a successful one doubled (:func:`spindle_dyn.solvers.continuation`, first
+    increment ``rpm / 4``).
     """
 
     q, prob, rep = _solve_at_speed(model, 0.0, preload, F_ext, switches,
                                    _axial_guess(model, preload, 0.0, switches), tol,
                                    rigid_offset, True, None)
-    report = NewtonReport(iterations=rep.iterations, load_steps=rep.load_steps,
-                          residual=rep.residual, history=list(rep.history))
     scale = max(preload, float(np.max(np.abs(F_ext))), 1.0)
-    r, step, n_step = 0.0, 0.25, 0
-    where = f"spindle operating point at {rpm:g} rev/min, preload {preload:g} N"
-    while r < rpm:
-        target = min(rpm, r + step * rpm)
-        nxt = _Problem(model, target, preload, F_ext, switches, rigid_offset)
-        nxt.guesses = list(prob.states)
-        try:
-            qn, its, res = newton(lambda x, lam: nxt(x, 1.0), q, 1.0, scale=scale, tol=tol,
-                                  max_iter=40)
-        except _StepFailed as fail:
-            report.iterations += fail.iteration
-            step *= 0.5
-            if step < min_step:
-                raise ConvergenceError(
-                    "Newton-Raphson static solution failed", fail.iteration, fail.residual,
-                    where=f"{where}, speed step {n_step + 1} ({r:.6g} -> {target:.6g} rev/min),"
-                          f" iteration {fail.iteration}") from None
-            continue
-        nxt(qn, 1.0)
-        q, prob, r = qn, nxt, target
-        n_step += 1
-        report.iterations += its
-        report.load_steps += 1
-        report.history.append((1.0, its, res))
-        report.residual = res
-        step = min(2.0 * step, 1.0)
-    return q, prob, report
+    solved = [prob]          # the problem at the last accepted speed, with its ball states
+
+    def at_speed(q, speed):
+        nxt = _Problem(model, speed, preload, F_ext, switches, rigid_offset)
+        nxt.guesses = list(solved[0].states)
+        qn, step = solve_at(nxt, q, 1.0, scale=scale, tol=tol, max_iter=40)
+        if step.converged:
+            nxt(qn, 1.0)     # ball states at the solution
+            solved[0] = nxt
+        return qn, step
+
+    q, path = continuation(at_speed, q, 0.0, rpm, first_step=0.25, min_step=min_step,
+                           message="Newton-Raphson static solution failed",
+                           where=f"spindle operating point at {rpm:g} rev/min, preload {preload:g} N",
+                           describe=_describe_speed_step)
+    # the history records the load factor of each accepted step: 1 along the speed path
+    report = ContinuationReport(iterations=rep.iterations + path.iterations,
+                                steps=rep.steps + path.steps, residual=path.residual,
+                                history=rep.history + tuple((1.0, its, res) for _, its, res in path.history),
+                                rejected=rep.rejected + path.rejected)
+    return q, solved[0], report
+
+
+def _one_step(lam, step):
+    """The report of a static solution that took one Newton solve at load factor ``lam``."""
+    return ContinuationReport(iterations=step.iterations, steps=1, residual=step.residual,
+                              history=((lam, step.iterations, step.residual),))
 
 
 def _solve_at_speed(model, rpm, preload, F_ext, switches, q0, tol, rigid_offset=None,
@@ -180,28 +184,23 @@ def _solve_at_speed(model, rpm, preload, F_ext, switches, q0, tol, rigid_offset=
     where = f"spindle operating point at {rpm:g} rev/min, preload {preload:g} N"
     if cold:
         # converge the preload state first (lam = 0), then step the external loads
-        try:
-            q0, its, res = newton(prob, q0, 0.0, scale=scale, tol=tol, max_iter=60)
-        except _StepFailed as fail:
-            raise ConvergenceError("Newton-Raphson preload solution failed", fail.iteration,
-                                   fail.residual, where=where + ", load step 0 (preload only), "
-                                   f"iteration {fail.iteration}") from None
+        q0, step = solve_at(prob, q0, 0.0, scale=scale, tol=tol, max_iter=60)
+        if not step.converged:
+            raise ConvergenceError("Newton-Raphson preload solution failed", step.iterations,
+                                   step.residual, where=where + ", load step 0 (preload only), "
+                                   f"iteration {step.iterations}")
         if not np.any(F_ext):
-            R, K = prob(q0, 0.0)
-            return q0, prob, NewtonReport(iterations=its, load_steps=1, residual=res,
-                                          history=[(0.0, its, res)])
+            prob(q0, 0.0)        # states at the solution
+            return q0, prob, _one_step(0.0, step)
         q, report = solve_static(prob, q0, scale=scale, tol=tol, first_step=1.0, where=where)
     else:
         # warm start: the full problem at once, stepping only if needed
-        def full(q, lam):
-            return prob(q, 1.0)
-        try:
-            q, its, res = newton(full, q0, 1.0, scale=scale, tol=tol, max_iter=40)
-            report = NewtonReport(iterations=its, load_steps=1, residual=res, history=[(1.0, its, res)])
-        except _StepFailed:
+        q, step = solve_at(prob, q0, 1.0, scale=scale, tol=tol, max_iter=40)
+        if not step.converged:
             return _solve_at_speed(model, rpm, preload, F_ext, switches,
                                    _axial_guess(model, preload, rpm, switches), tol,
                                    rigid_offset, cold=True)
+        report = _one_step(1.0, step)
     prob(q, 1.0)         # states at the solution
     return q, prob, report
 
