@@ -45,6 +45,7 @@ from spindle_dyn.bearings import _kernels as _k
 from spindle_dyn.bearings.hertz import (chebyshev_contact_fit, contact_constant, contact_dimensions,
                                raceway_radii, reduced_modulus)
 from spindle_dyn.rotor.material import Material
+from spindle_dyn.solvers import continuation, newton
 
 _S = np.array([-1.0, 1.0, 1.0, -1.0, -1.0])
 _CONTROLS = ("auto", "outer", "inner")
@@ -417,7 +418,8 @@ class AngularContactBearing:
         """The ring displacement that carries given loads at a given speed (inverse problem).
 
         Newton on the tangent stiffness, started from the axial-only solution, with a line
-        search; when the direct iteration fails, continuation in load and speed.
+        search (:func:`spindle_dyn.solvers.newton`); when the direct iteration fails,
+        continuation in load and speed (:func:`spindle_dyn.solvers.continuation`).
 
         Parameters
         ----------
@@ -464,7 +466,6 @@ class AngularContactBearing:
                              "axial load in the bearing's own direction (orientation * Fx > 0): "
                              "a single angular-contact bearing cannot carry zero or reversed thrust")
         w = np.array([1, 1, 1, 1 / self.r_ic, 1 / self.r_ic])
-        fscale = float(np.linalg.norm(w * local))
         if x0 is None:
             st0 = self.axial_displacement(local[0], rpm, gyroscopic=opts[0], centrifugal=opts[1],
                                           control=control, gyro_split=gyro_split)
@@ -473,50 +474,65 @@ class AngularContactBearing:
             x_start = np.asarray(x0, dtype=float).reshape(5) * (_S if orientation < 0 else 1.0)
             st0 = self._state(x_start, rpm, *opts, 1)
 
-        def newton(x, st, goal, speed, tol, iterations):
-            if st is None or st.rpm != speed:
-                st = self._state(x, speed, *opts, 1, st)
-            res = np.inf
-            for it in range(iterations + 1):
-                r = goal - st.loads
-                res = float(np.linalg.norm(w * r))
-                if res <= tol * max(float(np.linalg.norm(w * goal)), 1e-300):
-                    return x, st, True, it, res
-                if it == iterations:
-                    break
-                try:
-                    step = np.linalg.solve(st.stiffness, r)
-                except np.linalg.LinAlgError:
-                    return x, st, False, it, res
-                if not np.all(np.isfinite(step)):
-                    return x, st, False, it, res
-                lim = 0.05 * self.ball_diameter
-                big = max(np.max(np.abs(step[:3])), np.max(np.abs(step[3:])) * self.r_ic)
-                if big > lim:
-                    step *= lim / big
-                t = 1.0
-                ok = False
-                for _ in range(30):
-                    xn = x + t * step
-                    try:
-                        sn = self._state(xn, speed, *opts, 1, st)
-                    except ConvergenceError:
-                        t *= 0.5
-                        continue
-                    rn = float(np.linalg.norm(w * (goal - sn.loads)))
-                    if rn <= (1 - 1e-4 * t) * res:
-                        ok = True
-                        break
-                    t *= 0.5
-                if not ok:
-                    return x, st, False, it, res
-                x, st = xn, sn
-            return x, st, False, iterations, res
+        lim = 0.05 * self.ball_diameter
+        r_ic = self.r_ic
 
-        x, st, ok, its, res = newton(x_start, st0, local, rpm, rtol, max_iterations)
+        def limit_step(x, dx):
+            # trust limit: 5 % of the ball diameter (rotations times r_ic)
+            big = max(np.max(np.abs(dx[:3])), np.max(np.abs(dx[3:])) * r_ic)
+            return dx * (lim / big) if big > lim else dx
+
+        def weighted_norm(r):
+            return float(np.linalg.norm(w * r))
+
+        def equilibrium(x, st, goal, speed, tol, iterations):
+            """Newton for loads(x) = goal at ``speed`` from x (state ``st``): x, state, report."""
+            states = {"current": st, "trial": st}     # ball warm starts from the current iterate
+
+            def fun(y):
+                s = self._state(y, speed, *opts, 1, states["current"])
+                states["trial"] = s
+                return s.loads - goal, s.stiffness
+
+            def accept(y):
+                states["current"] = states["trial"]
+
+            f0 = (st.loads - goal, st.stiffness) if st.rpm == speed else None
+            x, report = newton(fun, x, tol=tol * max(float(np.linalg.norm(w * goal)), 1e-300),
+                               max_iter=iterations, max_backtracks=29, norm=weighted_norm,
+                               limit_step=limit_step, on_accept=accept, f0=f0)
+            return x, states["current"], report
+
         # continuation: in load (from the axial-only state) at the target speed, then in load
-        # and speed together (from standstill); intermediate steps to a loose tolerance
+        # and speed together (from standstill), in 4, 16 or 64 equal steps solved to a loose
+        # tolerance (a failed step abandons the path for the next one), then the full tolerance
         base = np.array([local[0], 0, 0, 0, 0])
+
+        def along_path(x, st, n_steps, with_speed):
+            """(x, state, None) at the end of the path, or (None, None, report) of a failed step."""
+            last, failed = [st], []
+
+            def step(x, lam):
+                x, s, report = equilibrium(x, last[0], base + lam * (local - base),
+                                           lam * rpm if with_speed else rpm, 1e-6,
+                                           max(max_iterations, 30))
+                if report.converged:
+                    last[0] = s
+                else:
+                    failed.append(report)
+                return x, report
+
+            try:
+                x, _ = continuation(step, x, 0.0, 1.0, first_step=1.0 / n_steps,
+                                    min_step=1.0 / n_steps, grow=1.0)
+            except ConvergenceError:
+                if not failed:
+                    raise          # a ball equilibrium failed at the start of a step
+                return None, None, failed[-1]
+            return x, last[0], None
+
+        x, st, report = equilibrium(x_start, st0, local, rpm, rtol, max_iterations)
+        ok, its, res = report.converged, report.steps, report.residual
         strategies = [(n, False) for n in (4, 16, 64)] + ([(n, True) for n in (4, 16, 64)] if rpm > 0 else [])
         for n_steps, with_speed in strategies:
             if ok:
@@ -524,20 +540,14 @@ class AngularContactBearing:
             if with_speed:
                 xs = self.axial_displacement(local[0], 0.0, gyroscopic=opts[0], centrifugal=opts[1],
                                              control=control, gyro_split=gyro_split)
-                x, st = xs.displacement.copy(), xs
+                x, st, failure = along_path(xs.displacement.copy(), xs, n_steps, True)
             else:
-                x, st = x_start.copy(), st0
-            ok_path = True
-            for j in range(1, n_steps + 1):
-                lam = j / n_steps
-                goal = base + lam * (local - base)
-                speed = lam * rpm if with_speed else rpm
-                x, st, ok_j, its, res = newton(x, st, goal, speed, 1e-6, max(max_iterations, 30))
-                if not ok_j:
-                    ok_path = False
-                    break
-            if ok_path:
-                x, st, ok, its, res = newton(x, st, local, rpm, rtol, max_iterations)
+                x, st, failure = along_path(x_start.copy(), st0, n_steps, False)
+            if failure is not None:
+                its, res = failure.steps, failure.residual
+                continue
+            x, st, report = equilibrium(x, st, local, rpm, rtol, max_iterations)
+            ok, its, res = report.converged, report.steps, report.residual
         if not ok:
             raise ConvergenceError("bearing load equilibrium (inverse problem) did not converge",
                                    its, res, where=f"bearing {self.name or 'unnamed'}, "
