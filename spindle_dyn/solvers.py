@@ -38,7 +38,7 @@ from chatterkit.validation import finite, in_range, non_negative, positive, posi
 __all__ = ["NewtonReport", "ContinuationReport", "newton", "continuation"]
 
 #: Sufficient-decrease constant c of the line search: a trial step ``t dx`` is accepted when
-#: ``norm(r(x + t dx)) < (1 - c t) norm(r(x))`` (Dennis & Schnabel 1996, eq. 6.3.3, with the
+#: ``norm(r(x + t dx)) < (1 - c t) norm(r(x))`` (Dennis & Schnabel 1996, sec. 6.3, with the
 #: residual norm in place of the merit function).
 SUFFICIENT_DECREASE = 1e-4
 
