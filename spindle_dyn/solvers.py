@@ -32,6 +32,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from chatterkit.deprecation import renamed_attribute
 from chatterkit.errors import ConvergenceError, InputError
 from chatterkit.validation import finite, in_range, non_negative, positive, positive_int
 
@@ -102,6 +103,10 @@ class ContinuationReport:
     residual: float = float("nan")
     history: tuple = ()
     rejected: int = 0
+
+
+# release 0.1: OperatingPoint.report was a NewtonReport of the statics with ``load_steps``
+ContinuationReport.load_steps = renamed_attribute("steps", "load_steps", "ContinuationReport")
 
 
 def _solve_linear(J, r):

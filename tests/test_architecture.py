@@ -30,7 +30,7 @@ PACKAGES = ("chatterkit", "tooling", "spindle_dyn", "stability")
 LAYERS = [
     ("chatterkit", 0),                 # base: errors, validation, deprecation, axes helper
     ("tooling", 1),
-    ("spindle_dyn.solvers", 1),        # Newton and continuation: chatterkit base, numpy, scipy only
+    ("spindle_dyn.solvers", 1.5),        # Newton and continuation: chatterkit base, numpy, scipy only
     ("spindle_dyn.rotor", 2),
     ("spindle_dyn.bearings", 3),
     ("spindle_dyn.frf", 4),

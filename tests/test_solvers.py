@@ -317,3 +317,10 @@ def test_static_load_stepping_on_a_hardening_spring():
     with pytest.raises(ConvergenceError) as info:
         solve_static(fun, np.zeros(1), scale=100.0, tol=1e-12, max_iter=1, where="spring")
     assert info.value.where.startswith("spring, load step 1 (load factor 0 -> 0.003906), iteration 1")
+
+
+def test_operating_point_report_keeps_its_0_1_name_load_steps():
+    # release 0.1: OperatingPoint.report was the statics' NewtonReport with ``load_steps``
+    rep = ContinuationReport(iterations=7, steps=3, residual=1e-12, history=((1.0, 7, 1e-12),))
+    with pytest.warns(DeprecationWarning, match="load_steps"):
+        assert rep.load_steps == 3

@@ -82,8 +82,9 @@ class OperatingPoint:
         Linear part of the static stiffness at this speed (beams, links, centrifugal).
     F : ndarray
         Constant load vector: preload mechanism plus external loads (N, N m).
-    report : NewtonReport
-        Iterations, load steps and final relative residual of the static solution.
+    report : spindle_dyn.solvers.ContinuationReport
+        Newton iterations, accepted load (or speed) steps (``steps``; ``load_steps`` in 0.1) and
+        final relative residual of the static solution.
     """
 
     spindle: object
