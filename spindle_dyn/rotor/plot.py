@@ -13,7 +13,8 @@ def plot_campbell(result, ax=None, orders=(1.0,)):
     Parameters
     ----------
     result : CampbellResult or pandas.DataFrame
-        From :meth:`spindle_dyn.Rotor.campbell_diagram` (or its ``to_frame()``).
+        From :meth:`spindle_dyn.Rotor.campbell` or :meth:`spindle_dyn.Spindle.campbell` (or its
+        ``to_frame()``).
     ax : matplotlib Axes, optional
         Created when omitted.
     orders : sequence of float
