@@ -47,7 +47,7 @@ class _AliasLoader(importlib.abc.Loader):
         self.target = target
 
     def create_module(self, spec):
-        warn_renamed(f"module {spec.name}", f"module {self.target}", stacklevel=6)
+        warn_renamed(f"module {spec.name}", f"module {self.target}", stacklevel=3)
         return importlib.import_module(self.target)
 
     def exec_module(self, module):  # the target module is already executed

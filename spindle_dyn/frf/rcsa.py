@@ -86,14 +86,13 @@ from __future__ import annotations
 
 import functools
 import math
-import warnings
 from dataclasses import InitVar, dataclass
 
 import numpy as np
 
 import tooling as tl
 from chatterkit import validation as val
-from chatterkit.deprecation import REMOVED_IN
+from chatterkit.deprecation import warn_renamed
 from chatterkit.errors import ConvergenceError, InputError
 from spindle_dyn.frf.modal_fit import fit_modal
 from spindle_dyn.frf.modal_model import ModalModel
@@ -627,18 +626,13 @@ def _renamed_keyword(old: str, new: str):
             if old in kwargs:
                 if new in kwargs:
                     raise TypeError(f"{fn.__name__}() got both {old!r} and {new!r}")
-                warnings.warn(_deprecation(f"{fn.__name__}({old}=...)", f"{fn.__name__}({new}=...)"),
-                              DeprecationWarning, stacklevel=2)
+                warn_renamed(f"{fn.__name__}({old}=...)", f"{fn.__name__}({new}=...)", stacklevel=3)
                 kwargs[new] = kwargs.pop(old)
             return fn(*args, **kwargs)
 
         return inner
 
     return wrap
-
-
-def _deprecation(old: str, new: str) -> str:
-    return f"{old} is deprecated and will be removed in chatterkit {REMOVED_IN}; use {new}"
 
 
 def _assembly_models(assembly, tool_joint, max_element_length, loss_factor, planes=1):
@@ -1108,8 +1102,8 @@ def tool_tip_receptances(assembly, spindle: ReceptanceSet, *, spindle_joint: Joi
     ReceptanceSet
         H, L, N, P at the tool tip.
     """
-    warnings.warn(_deprecation("tool_tip_receptances", "tool_tip_frf(assembly, base, "
-                               "output='receptances')"), DeprecationWarning, stacklevel=2)
+    warn_renamed("tool_tip_receptances", "tool_tip_frf(assembly, base, "
+                               "output='receptances')", stacklevel=3)
     return _tip_one_plane(assembly, spindle, spindle_joint, tool_joint, loss_factor,
                           max_element_length, field="spindle")
 
@@ -1138,8 +1132,8 @@ def tool_tip_speed_frf(assembly, rpm, spindle_x, spindle_y=None, *,
     -------
     SpeedDependentFRF
     """
-    warnings.warn(_deprecation("tool_tip_speed_frf", "tool_tip_frf(assembly, base, rpm=rpm, "
-                               "base_y=...)"), DeprecationWarning, stacklevel=2)
+    warn_renamed("tool_tip_speed_frf", "tool_tip_frf(assembly, base, rpm=rpm, "
+                               "base_y=...)", stacklevel=3)
     return _tip_per_plane_speeds(assembly, rpm, spindle_x, spindle_y, spindle_joint, tool_joint,
                                  loss_factor, max_element_length, n_modes,
                                  fields=("spindle_x", "spindle_y"),
@@ -1178,9 +1172,8 @@ def tool_tip_speed_frf_planes(assembly, rpm, freq_hz, nose, *, axes: str = "spin
     -------
     SpeedDependentFRF
     """
-    warnings.warn(_deprecation("tool_tip_speed_frf_planes", "tool_tip_frf(assembly, "
-                               "TwoPlaneReceptances(rpm, freq_hz, nose, axes=...))"),
-                  DeprecationWarning, stacklevel=2)
+    warn_renamed("tool_tip_speed_frf_planes", "tool_tip_frf(assembly, "
+                               "TwoPlaneReceptances(rpm, freq_hz, nose, axes=...))", stacklevel=3)
     try:
         base = TwoPlaneReceptances(rpm, freq_hz, nose, axes=axes, gyroscopic=gyroscopic,
                                    centrifugal=centrifugal)
@@ -1221,9 +1214,9 @@ def spindle_tool_tip_speed_frf(spindle, freq_hz, rpm, *, assembly=None, preload:
     -------
     SpeedDependentFRF
     """
-    warnings.warn(_deprecation("spindle_tool_tip_speed_frf", "tool_tip_frf(assembly, "
+    warn_renamed("spindle_tool_tip_speed_frf", "tool_tip_frf(assembly, "
                                "spindle_base_receptances(spindle.with_tool(assembly), freq_hz, "
-                               "rpm, direction='both'))"), DeprecationWarning, stacklevel=2)
+                               "rpm, direction='both'))", stacklevel=3)
     asm = spindle.tool if assembly is None else assembly
     if asm is None:
         raise InputError("assembly", None, "a tooling.ToolAssembly (the spindle has no tool)")
@@ -1260,8 +1253,8 @@ def spindle_nose_receptances(rotor, x: float, freq_hz, rpm: float = 0.0, *, beam
     -------
     ReceptanceSet
     """
-    warnings.warn(_deprecation("spindle_nose_receptances", "spindle_base_receptances(rotor, "
-                               "freq_hz, rpm, x=x)"), DeprecationWarning, stacklevel=2)
+    warn_renamed("spindle_nose_receptances", "spindle_base_receptances(rotor, "
+                               "freq_hz, rpm, x=x)", stacklevel=3)
     if direction not in ("y", "z"):
         raise InputError("direction", direction, "'y' or 'z'")
     if not hasattr(rotor, "frf"):
