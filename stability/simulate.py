@@ -7,7 +7,11 @@ that the chip thickness is taken from the surface left by whichever earlier toot
 (several revolutions back when teeth miss), no force when the chip thickness is not positive
 (the tool leaves the cut), any number of modes (each propagated exactly over a step), helix by
 axial slices, variable pitch, per-tooth radial runout, edge forces. The loop itself is
-:func:`stability._simulate_kernels.milling_kernel`.
+:func:`stability._simulate_kernels.milling_kernel` for real modes;
+complex modes (``ComplexModalModel``, any 2x2 residue: the gyroscopic tool-point modes of a
+spindle model at speed with their cross terms) run on the first-order blocks of their
+``state_space()``, the realisation the lobes use, in
+:func:`stability._simulate_block_kernels.milling_kernel_blocks` (:func:`discretize_state_space`).
 
 Chatter detection (Honeycutt & Schmitz 2016, "A new metric for automated stability
 identification in time domain milling simulation", J. Manuf. Sci. Eng. 138(7):074501):
@@ -59,6 +63,7 @@ from stability._simulate_kernels import milling_kernel, milling_loop_numpy
 from stability._simulate_kernels import milling_kernel_pd, milling_loop_pd_numpy
 from stability import process_damping as _pd
 from stability._simulate_cutter_kernels import milling_kernel_slices, milling_loop_slices_numpy
+from stability._simulate_block_kernels import milling_kernel_blocks, milling_loop_blocks_numpy
 from stability.directional import slice_coefficients, slice_engagement
 from stability.cut import Cut
 from stability.feed_direction import rotate_dynamics
@@ -109,16 +114,13 @@ MAX_GRID_POINTS = 10_000
 
 # ---------------------------------------------------------------------------------- setup
 def reciprocal_part(model: ModalModel) -> ModalModel:
-    """The model the time-domain kernel can carry: complex modes with non-reciprocal residues
-    (R_xy != R_yx, the gyroscopic modes of a spindle model at speed,
-    ``speed_frf(n_modal="auto")``) replaced by their reciprocal part (R + R^T) / 2, with a
-    :class:`chatterkit.errors.ChatterkitWarning`; any other model unchanged.
+    """Complex modes with non-reciprocal residues (R_xy != R_yx, the gyroscopic modes of a
+    spindle model at speed) replaced by their reciprocal part (R + R^T) / 2; any other model
+    unchanged.
 
-    The kernel gives each mode one real direction for both the force it feels and the
-    displacement it makes, so its receptance is symmetric; the skew part of a residue (the
-    whirl coupling) cannot enter it. The reciprocal part keeps every direct term exactly (the
-    real-mode model of ``speed_frf(n_modal=int)`` keeps the direct terms only as well), and
-    the stability methods (``stability.lobes``, sd/fd) use the full residues.
+    :func:`simulate` no longer needs it (complex modes are simulated exactly on their
+    first-order realisation, :func:`discretize_state_space`); kept for callers that want the
+    symmetric part of a model, e.g. to see what the whirl coupling contributes.
 
     Parameters
     ----------
@@ -135,11 +137,6 @@ def reciprocal_part(model: ModalModel) -> ModalModel:
     skew = np.abs(res - np.swapaxes(res, 1, 2)).max()
     if skew <= 1e-9 * np.abs(res).max():
         return model
-    warnings.warn("stability.simulate: the complex modes have non-reciprocal (gyroscopic) "
-                  "residues; the time-domain kernel carries modes with one real direction, so "
-                  "it simulates their reciprocal part (R + R^T) / 2 (direct terms exact, the "
-                  "whirl coupling left out; the lobes use the full residues)",
-                  ChatterkitWarning, stacklevel=3)
     return ComplexModalModel.from_poles(model.freq_hz, model.damping_ratio,
                                   0.5 * (res + np.swapaxes(res, 1, 2)), label=model.label)
 
@@ -201,74 +198,64 @@ def discretize_modes(model: ModalModel, dt: float):
     return tuple(out)
 
 
-def discretize_complex_modes(model, dt: float):
-    """Time-domain form of a complex-mode model (issue 14): shapes and per-mode transitions.
+def discretize_state_space(model: ComplexModalModel, dt: float) -> tuple[np.ndarray, ...]:
+    """Exact time-domain form of a complex-mode model on its first-order realisation.
 
-    Each mode of ``model.scalar_modes()`` (real direction v, scalar residue R, pole
-    l = -zeta w + i w_d) is a unit-mass oscillator q'' + 2 zeta w q' + w^2 q = v.F whose
-    displacement along v is y = alpha q + beta q' with beta = 2 Re R and alpha = -2 Re(R conj(l)) (the partial
-    fractions R / (s - l) + c.c.). The state is changed to s = T (q, q'),
-    T = [[alpha, beta], [-beta, alpha]] (det alpha^2 + beta^2 > 0), so that s[0] = y and the
-    kernel's modal update ``s <- A s + B f`` with output s[0] applies unchanged:
-    A' = T A T^-1, B' = T B from the exact transitions of :func:`discretize_modes`.
+    The blocks of :meth:`~spindle_dyn.frf.complex_modes.ComplexModalModel.state_space` (the
+    realisation the lobes use: per pole ``lambda`` and each rank-one term ``c b^T`` of its
+    residue, a complex coordinate z with ``z' = lambda z + b . F`` and ``(x, y) = 2 Re(c z)``,
+    stored as ``s = (Re z, Im z)``) are propagated exactly for a force held constant over a
+    step h: ``s(h) = A s + B F`` with ``A = exp(Lambda h)`` (the real form of ``exp(lambda h)``)
+    and ``B = Lambda^-1 (A - I) b`` (the real form of ``(exp(lambda h) - 1) / lambda`` times the
+    block's input rows). Exact for a constant force and stable at any step, with separate force
+    and displacement directions, so non-reciprocal (gyroscopic) residues are carried whole.
+
+    Parameters
+    ----------
+    model : ComplexModalModel
+        Complex modes (poles and 2x2 residues, m/N).
+    dt : float
+        Full time step (s).
 
     Returns
     -------
-    shapes : ndarray, shape (n', 2)
-        Real unit direction of each mode.
-    mats : tuple
-        ``(a_full, b_full, a_half, b_half)`` as from :func:`discretize_modes`.
+    a_full, b_full, a_half, b_half : ndarray, shape (n, 2, 2)
+        Transition of each block state and input of (Fx, Fy) over ``dt`` and ``dt / 2``.
+    c_out : ndarray, shape (n, 2, 2)
+        Displacement (x, y) per block state (m).
+    v_out : ndarray, shape (n, 2, 2)
+        Velocity (x', y') per block state (m/s).
+    d_out : ndarray, shape (2, 2)
+        Velocity feedthrough of the force (m/(N s)); 0 for a second-order roll-off.
     """
-    freq, zeta, shapes, res = model.scalar_modes()
-    w = 2.0 * np.pi * freq
-    unit = ModalModel(freq, zeta, w ** 2)
-    lam = w * (-zeta + 1j * np.sqrt(1.0 - zeta ** 2))
-    alpha = -2.0 * (res * lam.conj()).real
-    beta = 2.0 * res.real
-    t = np.empty((freq.size, 2, 2))
-    t[:, 0, 0], t[:, 0, 1], t[:, 1, 0], t[:, 1, 1] = alpha, beta, -beta, alpha
-    t_inv = np.linalg.inv(t)
-    mats = []
-    for i, m in enumerate(discretize_modes(unit, dt)):
-        if i % 2 == 0:
-            mats.append(np.einsum("rab,rbc,rcd->rad", t, m, t_inv))
-        else:
-            mats.append(np.einsum("rab,rb->ra", t, m))
-    return shapes, tuple(mats)
+    a, b, c = model.state_space()
+    n = a.shape[0] // 2
+    idx = 2 * np.arange(n)
+    lam = a[idx, idx] + 1j * a[idx + 1, idx]                        # block poles
+    b_blk = b.reshape(n, 2, 2)                                      # (block, Re/Im row, force)
+    c_out = np.ascontiguousarray(c.reshape(2, n, 2).transpose(1, 0, 2))   # (block, out, state)
+    lam_blk = a.reshape(n, 2, n, 2)[np.arange(n), :, np.arange(n), :]    # (n, 2, 2)
+    v_out = np.ascontiguousarray(np.einsum("rij,rjk->rik", c_out, lam_blk))
+    d_out = np.einsum("rij,rjk->ik", c_out, b_blk)
+    out = []
+    for h in (dt, 0.5 * dt):
+        e = np.exp(lam * h)
+        g = np.expm1(lam * h) / lam
+        a_h = np.empty((n, 2, 2))
+        a_h[:, 0, 0], a_h[:, 0, 1], a_h[:, 1, 0], a_h[:, 1, 1] = e.real, -e.imag, e.imag, e.real
+        g_m = np.empty((n, 2, 2))
+        g_m[:, 0, 0], g_m[:, 0, 1], g_m[:, 1, 0], g_m[:, 1, 1] = g.real, -g.imag, g.imag, g.real
+        out += [a_h, np.ascontiguousarray(np.einsum("rij,rjk->rik", g_m, b_blk))]
+    return (*out, c_out, v_out, np.ascontiguousarray(d_out))
 
 
 def _velocity_readout(model):
-    """(vel_row, vel_f): the velocity of the kernel's mode state s, ``vel_row . s + vel_f f``.
-
-    Real modes, s = (q, q'): (0, 1) and 0. Complex modes (:func:`discretize_complex_modes`,
-    s = T (q, q') with s[0] = y): ``y' = (T F T^-1 s)[0] + (T g)[0] f`` with the unit-mass
-    oscillator F = [[0, 1], [-w^2, -2 zeta w]], g = (0, 1), so ``(T g)[0] = beta``.
-    """
-    if not hasattr(model, "scalar_modes"):
-        n = model.freq_hz.size
-        row = np.zeros((n, 2))
-        row[:, 1] = 1.0
-        return row, np.zeros(n)
-    freq, zeta, _, res = model.scalar_modes()
-    w = 2.0 * np.pi * freq
-    lam = w * (-zeta + 1j * np.sqrt(1.0 - zeta ** 2))
-    alpha = -2.0 * (res * lam.conj()).real
-    beta = 2.0 * res.real
-    t = np.empty((freq.size, 2, 2))
-    t[:, 0, 0], t[:, 0, 1], t[:, 1, 0], t[:, 1, 1] = alpha, beta, -beta, alpha
-    f = np.zeros((freq.size, 2, 2))
-    f[:, 0, 1] = 1.0
-    f[:, 1, 0] = -w ** 2
-    f[:, 1, 1] = -2.0 * zeta * w
-    tft = np.einsum("rab,rbc,rcd->rad", t, f, np.linalg.inv(t))
-    return np.ascontiguousarray(tft[:, 0, :]), np.ascontiguousarray(beta)
-
-
-def _time_domain_modes(model, dt):
-    """(shapes, mats) of a real-mode or complex-mode (``scalar_modes``) model."""
-    if hasattr(model, "scalar_modes"):
-        return discretize_complex_modes(model, dt)
-    return model.shapes, discretize_modes(model, dt)
+    """(vel_row, vel_f) of real modes, s = (q, q'): the velocity ``vel_row . s + vel_f f`` of
+    the kernel's mode state is (0, 1) and 0."""
+    n = model.freq_hz.size
+    row = np.zeros((n, 2))
+    row[:, 1] = 1.0
+    return row, np.zeros(n)
 
 
 @dataclass
@@ -306,6 +293,7 @@ class _Setup:
     vel_row: np.ndarray | None = None       # velocity readout of the mode states (n, 2)
     vel_f: np.ndarray | None = None         # force feedthrough to the velocity (n,)
     general: tuple | None = None      # general cutters: (dz (L,), coefficients (L, 6), sin kappa, chip slice)
+    blocks: tuple | None = None       # complex modes: discretize_state_space (first-order blocks)
 
 
 def _setup(dynamics, cut, rpm, axial_depth, feed_per_tooth, revolutions, steps_per_tooth,
@@ -317,7 +305,6 @@ def _setup(dynamics, cut, rpm, axial_depth, feed_per_tooth, revolutions, steps_p
     feed_per_tooth = val.positive("feed_per_tooth", feed_per_tooth)
     revolutions = val.positive_int("revolutions", revolutions, 1)
     model = rotate_dynamics(_modal_model(dynamics, rpm), cut.feed_angle_deg)   # cut frame
-    model = reciprocal_part(model)
     tool = cut.tool
     n_teeth = tool.flutes
     tooth_period = 60.0 / (rpm * n_teeth)
@@ -415,15 +402,25 @@ def _setup(dynamics, cut, rpm, axial_depth, feed_per_tooth, revolutions, steps_p
             k_pass = (base - m * steps_per_rev).astype(float)
             surface0 = np.maximum(surface0, k_pass[:, None] * feed_per_step * sin_table + runout[j])
 
-    shapes, mats = _time_domain_modes(model, dt)
-    n_state = shapes.shape[0]
+    blocks = None
+    if isinstance(model, ComplexModalModel):
+        # complex modes (any 2x2 residue, gyroscopic cross terms included): exact on the
+        # first-order realisation the lobes use
+        blocks = discretize_state_space(model, dt)
+        shapes, mats = np.zeros((0, 2)), ()
+        n_state = blocks[0].shape[0]
+        state_text = "the real and imaginary parts of each block's complex modal coordinate"
+    else:
+        shapes, mats = model.shapes, discretize_modes(model, dt)
+        n_state = shapes.shape[0]
+        state_text = "modal displacement (m) and velocity (m/s)"
     if initial_state is None:
         state0 = np.zeros((n_state, 2))
     else:
         state0 = val.finite_array("initial_state", initial_state)
         if state0.shape != (n_state, 2):
             raise InputError("initial_state", f"array of shape {state0.shape}",
-                             f"shape ({n_state}, 2): modal displacement (m) and velocity (m/s)")
+                             f"shape ({n_state}, 2): {state_text}")
     if analysis_revolutions is None:
         analysis_revolutions = max(1, revolutions // 2)
     analysis_revolutions = val.positive_int("analysis_revolutions", analysis_revolutions, 1)
@@ -431,10 +428,8 @@ def _setup(dynamics, cut, rpm, axial_depth, feed_per_tooth, revolutions, steps_p
         raise InputError("analysis_revolutions", analysis_revolutions, f"<= revolutions = {revolutions}")
 
     damping_per_depth = _pd.damping_per_depth(cut, rpm)       # process damping (issue 19)
-    vel_row, vel_f = _velocity_readout(model) if damping_per_depth > 0.0 else (None, None)
-    if vel_row is not None and vel_row.shape[0] != shapes.shape[0]:
-        raise InputError("dynamics", f"{shapes.shape[0]} mode states",
-                         f"{vel_row.shape[0]} (the velocity readout of process damping)")
+    vel_row, vel_f = (_velocity_readout(model) if damping_per_depth > 0.0 and blocks is None
+                      else (None, None))
 
     return _Setup(model=model, rpm=rpm, axial_depth=axial_depth, feed_per_tooth=feed_per_tooth,
                   revolutions=revolutions, steps_per_tooth=steps_per_tooth,
@@ -447,7 +442,8 @@ def _setup(dynamics, cut, rpm, axial_depth, feed_per_tooth, revolutions, steps_p
                   state0=state0, surface0=surface0, period_steps=period_steps,
                   forcing_period_kind="tooth" if uniform else "revolution",
                   analysis_revolutions=analysis_revolutions,
-                  damping_per_depth=damping_per_depth, vel_row=vel_row, vel_f=vel_f, general=general)
+                  damping_per_depth=damping_per_depth, vel_row=vel_row, vel_f=vel_f, general=general,
+                  blocks=blocks)
 
 
 def _run(setup: _Setup, engine: str = "numba"):
@@ -458,6 +454,21 @@ def _run(setup: _Setup, engine: str = "numba"):
     wall = np.empty((n, slices))
     surface = setup.surface0.copy()
     shapes = setup.shapes
+    if setup.blocks is not None:             # complex modes: first-order blocks
+        if setup.general is not None:
+            dz, coefficients, chip_scale, chip_slice = setup.general
+        else:
+            dz = np.full(slices, float(setup.dz))
+            coefficients = np.ascontiguousarray(np.tile(setup.coefficients, (slices, 1)))
+            chip_scale, chip_slice = np.ones(slices), 0
+        a_full, b_full, a_half, b_half, c_out, v_out, d_out = setup.blocks
+        loop = milling_kernel_blocks if engine == "numba" else milling_loop_blocks_numpy
+        loop(n, setup.offsets, setup.runout, setup.sin_table, setup.cos_table, setup.active,
+             setup.generating_bin, dz, coefficients, chip_scale, int(chip_slice),
+             setup.feed_per_step, H_MIN_RELATIVE * setup.feed_per_tooth,
+             a_full, b_full, a_half, b_half, c_out, float(setup.damping_per_depth), v_out, d_out,
+             setup.state0, surface, displacement, forces, chip, wall)
+        return displacement, forces, chip, wall, surface
     if setup.damping_per_depth > 0.0:        # process damping (issue 19)
         loop = milling_kernel_pd if engine == "numba" else milling_loop_pd_numpy
         loop(n, setup.offsets, setup.runout, setup.sin_table, setup.cos_table, setup.active,
@@ -857,7 +868,9 @@ def simulate(dynamics: ModalModel | SpeedDependentFRF, cut: Cut, rpm: float, axi
         Number of axial slices (default 1 for straight flutes, else enough that the helix lag
         per slice is about one angular step, 4 to 50).
     initial_state : array_like (n_modes, 2), optional
-        Modal displacement (m) and velocity (m/s) at t = 0 (default rest).
+        Modal displacement (m) and velocity (m/s) at t = 0 (default rest). For complex modes
+        (a ``ComplexModalModel``) one row per block of :func:`discretize_state_space`: the real
+        and imaginary parts of its complex modal coordinate.
     analysis_revolutions : int, optional
         Length of the window at the end used for the chatter metric, spectra, peak-to-peak
         values and surface location error (default half of ``revolutions``, at least 1).

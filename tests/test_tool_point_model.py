@@ -19,6 +19,7 @@ import numpy as np
 import pytest
 
 import stability
+import tooling
 from chatterkit.app.pipeline import build_spindle
 from chatterkit.app.spec import EXAMPLE_SPEC, load_spec, parse_spec
 from chatterkit.errors import ChatterkitWarning, InputError
@@ -174,16 +175,24 @@ def test_spec_n_mode_pairs_defaults_to_auto():
     assert parse_spec(base)["analysis"]["n_mode_pairs"] == 2
 
 
-def test_time_domain_takes_the_reciprocal_part(example):
+def test_reciprocal_part_and_the_exact_time_domain(example):
     m = example["models"][2]
-    with pytest.warns(ChatterkitWarning, match="reciprocal part"):
-        rp = reciprocal_part(m)
+    rp = reciprocal_part(m)
     f = example["f"]
     h, hr = m.receptance(f), rp.receptance(f)
     # the direct terms are exact, the cross terms are the symmetric part
     np.testing.assert_allclose(hr[:, 0, 0], h[:, 0, 0], rtol=1e-10, atol=1e-12 * np.abs(h).max())
     np.testing.assert_allclose(hr[:, 0, 1], 0.5 * (h[:, 0, 1] + h[:, 1, 0]), atol=1e-10 * np.abs(h).max())
-    rp.scalar_modes()                          # accepted by the time-domain kernel
+    rp.scalar_modes()                          # real directions
+    # simulate carries the full residues (first-order blocks, tests/test_simulate_complex.py),
+    # with no approximation warning
+    cut = stability.Cut(tool=tooling.EndMill(diameter=0.02, flutes=2),
+                        coefficients=tooling.CuttingCoefficients(ktc=6e8, krc=2e8),
+                        radial_immersion=0.25, direction="down")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", ChatterkitWarning)
+        res = stability.simulate(m, cut, 15000.0, 5e-3, 1e-4, revolutions=8)
+    assert np.isfinite(res.displacement).all()
 
 
 def test_parallel_chunks_choose_the_modes_once_over_the_whole_path(example):
