@@ -623,14 +623,8 @@ class LinearSpindle:
         """Elastic modes (suspension modes excluded): see :meth:`OperatingPoint.modes`."""
 
         n = val.positive_int("n", n)
-        n_susp = int(self.suspension.sum())
         allm = self._all_modes(kind)
-        if n_susp:
-            cut = 1.5 * np.sqrt(np.max(self.omega2[self.suspension])) / (2 * np.pi)
-            keep = allm.freq_hz > cut
-        else:
-            keep = np.ones(allm.n_modes, dtype=bool)
-        idx = np.flatnonzero(keep)
+        idx = np.flatnonzero(elastic_mode_mask(allm.eigenvalues, self.omega2, self.suspension))
         if n > idx.size:
             raise InputError("n", n, f"<= {idx.size} (elastic modes in the reduced model)")
         idx = idx[:n]
@@ -873,11 +867,7 @@ class LinearSpindle:
         """Number of elastic modes of ``kind`` in the reduced model (suspension modes excluded)."""
 
         allm = self._all_modes(kind)
-        n_susp = int(self.suspension.sum())
-        if n_susp:
-            cut = 1.5 * np.sqrt(np.max(self.omega2[self.suspension])) / (2 * np.pi)
-            return int(np.count_nonzero(allm.freq_hz > cut))
-        return allm.n_modes
+        return int(np.count_nonzero(elastic_mode_mask(allm.eigenvalues, self.omega2, self.suspension)))
 
 
 def _zeta(damping, number):
@@ -885,3 +875,41 @@ def _zeta(damping, number):
     if number <= 0:
         return damping["other"] if isinstance(damping, dict) else float(damping)
     return damping_for_mode(damping, int(number))
+
+
+def elastic_mode_mask(eigenvalues: np.ndarray, omega2: np.ndarray,
+                      suspension: np.ndarray) -> np.ndarray:
+    """Which modes of a spindle model are elastic: the suspension modes of soft supports left out.
+
+    On soft supports the rigid-body-like suspension modes (a few Hz at standstill) are not
+    machine modes; at speed the fixed-frame centrifugal term makes them diverge (real eigenvalue
+    pairs, omega^2 < 0 in the Ritz basis, MODEL.md sec. 2). A mode is elastic when it is
+    oscillatory (``|Im lambda| > |Re lambda|``, damping ratio below 1/sqrt 2: the diverged pairs
+    are not) and its natural frequency ``|lambda|`` is above 1.5 times the highest *oscillating*
+    suspension frequency ``sqrt(max omega^2 > 0)``. (A cut on ``sqrt(max omega^2)`` of all
+    suspension modes falls to a few Hz or NaN at speed; one on ``sqrt(max |omega^2|)`` grows with
+    the speed and cuts genuine elastic modes: 418 Hz at 24,000 rpm on the seed spindle, whose
+    lowest elastic mode there is at 272 Hz.) Without suspension modes every mode is elastic.
+
+    Parameters
+    ----------
+    eigenvalues : ndarray, complex
+        Eigenvalues of the modes (1/s).
+    omega2 : ndarray
+        Squared frequencies of the Ritz basis vectors ((rad/s)^2).
+    suspension : ndarray of bool
+        Which basis vectors are suspension modes.
+
+    Returns
+    -------
+    ndarray of bool
+        One per eigenvalue.
+    """
+    lam = np.asarray(eigenvalues)
+    susp = np.asarray(suspension, dtype=bool)
+    if not susp.any():
+        return np.ones(lam.shape, dtype=bool)
+    o2 = np.asarray(omega2)[susp]
+    o2 = o2[o2 > 0.0]
+    cut = 1.5 * np.sqrt(o2.max()) if o2.size else 0.0
+    return (np.abs(lam.imag) > np.abs(lam.real)) & (np.abs(lam) > cut)

@@ -43,6 +43,7 @@ from scipy.optimize import linear_sum_assignment
 from chatterkit import validation as val
 from chatterkit.errors import InputError
 from spindle_dyn.frf.complex_modes import ComplexModalModel
+from spindle_dyn.spindle.operating_point import elastic_mode_mask
 
 from typing import TYPE_CHECKING
 
@@ -150,8 +151,8 @@ def point_modes(lin, point: str = "tool_tip") -> PointModes:
         # the rigid-body-like suspension modes of a spindle on soft supports are not tool-point
         # modes (and diverge at speed, an artefact of the fixed-frame centrifugal term; see
         # LinearSpindle.modes, which leaves them out the same way)
-        # (|omega^2|: at speed the diverging suspension modes have omega^2 < 0)
-        keep &= np.abs(lam) > 1.5 * np.sqrt(np.max(np.abs(lin.omega2[susp])))
+        # (elastic_mode_mask: oscillatory, above the oscillating suspension modes)
+        keep &= elastic_mode_mask(lam, lin.omega2, susp)
     pos = np.flatnonzero(keep)
     pos = pos[np.argsort(lam[pos].imag)]
     Po, Pi = Po[:, pos].copy(), Pi[pos].copy()
