@@ -3,8 +3,10 @@ modes with any 2x2 residue, gyroscopic cross terms included), with its plain-num
 
 The cutting side is that of :mod:`stability._simulate_kernels` (the surface reach table, the
 chip from the surface left by the last tooth, no force out of the cut) with per-slice heights
-and coefficients as in :mod:`stability._simulate_cutter_kernels` (a flat end mill passes its
-coefficients repeated on every slice) and the process-damping force of
+and coefficients, those of the generalized end-mill model of Engin & Altintas (2001) for the
+ball-end, bull-nose and indexable cutters (:func:`stability.directional.slice_coefficients`:
+tangential, inward radial and axial per radial chip ``reach - surface``, whose chip thickness
+is ``sin(kappa)`` times it; a flat end mill passes its coefficients repeated on every slice) and the process-damping force of
 :func:`stability._simulate_kernels.milling_kernel_pd` (``damping_per_depth = 0`` switches it off).
 
 The structure side: the tool-point dynamics are the blocks of
@@ -15,8 +17,9 @@ displacement direction ``c`` differ (R_xy != R_yx). The force sample F_k at t_k 
 [t_k - dt/2, t_k + dt/2] (midpoint hold, as the real-mode kernel) and each block is propagated
 exactly for a constant force: ``s <- A s + B F`` with ``A = exp(Lambda h)`` and
 ``B = Lambda^-1 (A - I) b`` (2 x 2 per block: state rows, force columns (Fx, Fy)). For real modes
-this is the same time stepping as the real-mode kernel (a real mode is one block), so the two
-agree to round-off.
+this is the same time stepping as the real-mode kernel (a real mode is one block,
+``simulate._real_mode_blocks``), so the two agree to round-off; the general cutters use this
+kernel for real modes too.
 """
 
 from __future__ import annotations
@@ -40,7 +43,7 @@ def milling_kernel_blocks(n_steps, offsets, runout, sin_table, cos_table, active
         Height of each axial slice (m).
     coefficients : float64 array (L, 6)
         Per slice: tangential, radial, axial cutting coefficients (N/m^2) and edge coefficients
-        (N/m), as for :func:`stability._simulate_cutter_kernels.milling_kernel_slices`.
+        (N/m) of :func:`stability.directional.slice_coefficients`.
     chip_scale : float64 array (L,)
         Chip thickness per radial chip of each slice (sin kappa; 1 for a flat end mill).
     chip_slice : int

@@ -1006,8 +1006,8 @@ def model_check_section(rows) -> dict:
                 "speed: the modes inside the FRF band, taken exactly from the linearised spindle "
                 "with their full 2 x 2 residues (the gyroscopic cross terms included), as many as "
                 "the band needs to match the full receptance (the modes above the band are left "
-                "out, which errs on the conservative side). The time-domain check carries the "
-                "reciprocal part of these modes (direct terms exact, whirl coupling left out). "
+                "out, which errs on the conservative side). The time-domain check runs on the "
+                "same modes, cross terms included. "
                 "Both are compared here by the same zero-order method at each recommended speed; "
                 "a ratio above 1 means the modal model, and so the lobe depth, is optimistic there. ")
     else:

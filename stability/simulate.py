@@ -11,7 +11,8 @@ axial slices, variable pitch, per-tooth radial runout, edge forces. The loop its
 complex modes (``ComplexModalModel``, any 2x2 residue: the gyroscopic tool-point modes of a
 spindle model at speed with their cross terms) run on the first-order blocks of their
 ``state_space()``, the realisation the lobes use, in
-:func:`stability._simulate_block_kernels.milling_kernel_blocks` (:func:`discretize_state_space`).
+:func:`stability._simulate_block_kernels.milling_kernel_blocks` (:func:`discretize_state_space`),
+and so do the general cutters (per-slice coefficients; real modes as one block each).
 
 Chatter detection (Honeycutt & Schmitz 2016, "A new metric for automated stability
 identification in time domain milling simulation", J. Manuf. Sci. Eng. 138(7):074501):
@@ -62,7 +63,6 @@ from spindle_dyn.frf.speed_dependent import SpeedDependentFRF
 from stability._simulate_kernels import milling_kernel, milling_loop_numpy
 from stability._simulate_kernels import milling_kernel_pd, milling_loop_pd_numpy
 from stability import process_damping as _pd
-from stability._simulate_cutter_kernels import milling_kernel_slices, milling_loop_slices_numpy
 from stability._simulate_block_kernels import milling_kernel_blocks, milling_loop_blocks_numpy
 from stability.directional import slice_coefficients, slice_engagement
 from stability.cut import Cut
@@ -249,6 +249,21 @@ def discretize_state_space(model: ComplexModalModel, dt: float) -> tuple[np.ndar
     return (*out, c_out, v_out, np.ascontiguousarray(d_out))
 
 
+def _real_mode_blocks(shapes, mats):
+    """Real modes as first-order blocks of the block kernel: state s = (q, q'), input
+    ``B = b phi^T`` (the force along the mode shape), output ``(x, y) = phi q`` and velocity
+    ``phi q'``; the same time stepping as the real-mode kernels (agrees to round-off)."""
+    a_full, b_full, a_half, b_half = mats
+    phi = np.asarray(shapes, dtype=float)
+    c_out = np.zeros((phi.shape[0], 2, 2))
+    v_out = np.zeros((phi.shape[0], 2, 2))
+    c_out[:, :, 0] = phi
+    v_out[:, :, 1] = phi
+    return (a_full, np.ascontiguousarray(b_full[:, :, None] * phi[:, None, :]), a_half,
+            np.ascontiguousarray(b_half[:, :, None] * phi[:, None, :]), c_out, v_out,
+            np.zeros((2, 2)))
+
+
 def _velocity_readout(model):
     """(vel_row, vel_f) of real modes, s = (q, q'): the velocity ``vel_row . s + vel_f f`` of
     the kernel's mode state is (0, 1) and 0."""
@@ -293,7 +308,7 @@ class _Setup:
     vel_row: np.ndarray | None = None       # velocity readout of the mode states (n, 2)
     vel_f: np.ndarray | None = None         # force feedthrough to the velocity (n,)
     general: tuple | None = None      # general cutters: (dz (L,), coefficients (L, 6), sin kappa, chip slice)
-    blocks: tuple | None = None       # complex modes: discretize_state_space (first-order blocks)
+    blocks: tuple | None = None       # first-order blocks (complex modes, general cutters)
 
 
 def _setup(dynamics, cut, rpm, axial_depth, feed_per_tooth, revolutions, steps_per_tooth,
@@ -414,6 +429,8 @@ def _setup(dynamics, cut, rpm, axial_depth, feed_per_tooth, revolutions, steps_p
         shapes, mats = model.shapes, discretize_modes(model, dt)
         n_state = shapes.shape[0]
         state_text = "modal displacement (m) and velocity (m/s)"
+        if general is not None:          # general cutters: per-slice coefficients, block kernel
+            blocks = _real_mode_blocks(shapes, mats)
     if initial_state is None:
         state0 = np.zeros((n_state, 2))
     else:
@@ -454,7 +471,7 @@ def _run(setup: _Setup, engine: str = "numba"):
     wall = np.empty((n, slices))
     surface = setup.surface0.copy()
     shapes = setup.shapes
-    if setup.blocks is not None:             # complex modes: first-order blocks
+    if setup.blocks is not None:             # complex modes or general cutters: block kernel
         if setup.general is not None:
             dz, coefficients, chip_scale, chip_slice = setup.general
         else:
@@ -477,14 +494,6 @@ def _run(setup: _Setup, engine: str = "numba"):
              np.ascontiguousarray(shapes[:, 0]), np.ascontiguousarray(shapes[:, 1]), *setup.mats,
              setup.state0, surface, displacement, forces, chip, wall,
              float(setup.damping_per_depth), setup.vel_row, setup.vel_f)
-        return displacement, forces, chip, wall, surface
-    if setup.general is not None:
-        loop = milling_kernel_slices if engine == "numba" else milling_loop_slices_numpy
-        loop(n, setup.offsets, setup.runout, setup.sin_table, setup.cos_table, setup.active,
-             setup.generating_bin, *setup.general, setup.feed_per_step,
-             H_MIN_RELATIVE * setup.feed_per_tooth,
-             np.ascontiguousarray(shapes[:, 0]), np.ascontiguousarray(shapes[:, 1]), *setup.mats,
-             setup.state0, surface, displacement, forces, chip, wall)
         return displacement, forces, chip, wall, surface
     loop = milling_kernel if engine == "numba" else milling_loop_numpy
     loop(n, setup.offsets, setup.runout, setup.sin_table, setup.cos_table, setup.active,

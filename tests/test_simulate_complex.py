@@ -52,9 +52,11 @@ def _cut(tool=None, **kw):
 
 @pytest.mark.parametrize("case", ["straight", "helix_process_damping", "ball_end"])
 def test_symmetric_residues_agree_with_the_real_mode_path(case):
-    # the same dynamics as real modes (old kernels: milling_kernel, milling_kernel_pd,
-    # milling_kernel_slices) and as complex modes (first-order blocks): a real mode is one
-    # block, so the histories agree to round-off
+    # the same dynamics as real modes (the real-mode kernels milling_kernel, milling_kernel_pd;
+    # a general cutter runs real modes as blocks of (q, q'), simulate._real_mode_blocks: agreed
+    # with the former milling_kernel_slices to 6e-15) and as complex modes (first-order blocks
+    # of state_space(), another realisation): a real mode is one block, so the histories agree
+    # to round-off
     cm = ComplexModalModel.from_modal(REAL)
     kw = dict(rpm=9000.0, axial_depth=2e-3, feed_per_tooth=1e-4, revolutions=10)
     if case == "straight":
