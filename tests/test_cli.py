@@ -2,7 +2,6 @@
 
 import subprocess
 import sys
-import textwrap
 import tomllib
 
 import numpy as np
@@ -12,33 +11,13 @@ import pytest
 from chatterkit import InputError
 from chatterkit.app.cli import main
 from chatterkit.app.spec import EXAMPLE_SPEC, SpecError, load_spec, parse_spec
+from spec_helpers import edit_spec, modal_spec
 
 # A small modal spec (the Insperger & Stepan 2004 benchmark mode in x and y) that runs in seconds.
-MODAL_SPEC = textwrap.dedent("""\
-    title = "benchmark mode, two widths"
-    [spindle]
-    model = "modal"
-    x = [[922.0, 0.011, 1.34005e6]]
-    y = [[922.0, 0.011, 1.34005e6]]
-    [tool]
-    diameter = 0.02
-    flutes = 2
-    [material]
-    ktc = 6e8
-    krc = 2e8
-    [operation]
-    radial_immersion = [0.05, 0.1]
-    feed_per_tooth = 1e-4
-    [limits]
-    max_rpm = 18000
-    power_w = 3000.0
-    [analysis]
-    rpm_min = 9000
-    rpm_max = 18000
-    n_rpm = 31
-    n_best = 2
-    revolutions = 20
-    """)
+MODAL_SPEC = modal_spec("benchmark mode, two widths",
+                        operation={"radial_immersion": [0.05, 0.1], "feed_per_tooth": 1e-4},
+                        limits={"power_w": 3000.0},
+                        analysis={"n_rpm": 31, "n_best": 2, "revolutions": 20})
 
 
 @pytest.fixture
@@ -48,25 +27,7 @@ def spec_file(tmp_path):
     return p
 
 
-def _edit(text, section, key, value):
-    """Set (value not None) or delete (None) ``key`` in ``[section]`` of a TOML text."""
-    out, current, done = [], "", False
-    for line in text.splitlines():
-        s = line.strip()
-        if s.startswith("["):
-            if current == section and not done and value is not None:
-                out.append(f"{key} = {value}")
-                done = True
-            current = s.strip("[]")
-        if current == section and s.split("=")[0].strip() == key:
-            if value is not None:
-                out.append(f"{key} = {value}")
-                done = True
-            continue
-        out.append(line)
-    if current == section and not done and value is not None:
-        out.append(f"{key} = {value}")
-    return "\n".join(out) + "\n"
+_edit = edit_spec
 
 
 def test_example_spec_is_valid_toml_and_accepted(capsys):

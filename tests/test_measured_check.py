@@ -17,7 +17,6 @@ Independent checks:
 
 from __future__ import annotations
 
-import textwrap
 import warnings
 
 import numpy as np
@@ -32,6 +31,7 @@ from chatterkit.app.cli import main
 from chatterkit.app.spindle_report import spindle_report
 from chatterkit.errors import ChatterkitWarning
 from stability.zoa import zoa_lobes
+from spec_helpers import modal_spec
 
 F = np.linspace(400.0, 1500.0, 2001)
 K, ZETA, FN = 1.34005e6, 0.011, 922.0          # Insperger & Stepan (2004) benchmark mode
@@ -159,36 +159,11 @@ def test_spindle_report_flags_an_optimistic_model(seed_taps, capsys):
     assert rc == 2
 
 
-MODAL_SPEC = textwrap.dedent("""\
-    title = "benchmark mode with a tap test"
-    [spindle]
-    model = "modal"
-    x = [[922.0, 0.011, 1.34005e6]]
-    y = [[922.0, 0.011, 1.34005e6]]
-    [tool]
-    diameter = 0.02
-    flutes = 2
-    [material]
-    ktc = 6e8
-    krc = 2e8
-    [operation]
-    radial_immersion = 0.1
-    feed_per_tooth = 1e-4
-    [limits]
-    max_rpm = 18000
-    power_w = 3000.0
-    [analysis]
-    rpm_min = 9000
-    rpm_max = 18000
-    n_rpm = 16
-    n_best = 1
-    method = "zoa"
-    simulate = false
-    sle = false
-    [measured]
-    frf_xx = "tap_xx.uff"
-    tolerance = 0.1
-    """)
+MODAL_SPEC = modal_spec("benchmark mode with a tap test",
+                        operation={"feed_per_tooth": 1e-4}, limits={"power_w": 3000.0},
+                        analysis={"n_rpm": 16, "n_best": 1, "method": "zoa", "simulate": False,
+                                  "sle": False},
+                        measured={"frf_xx": "tap_xx.uff", "tolerance": 0.1})
 
 
 @pytest.mark.parametrize("k_tap, flagged", [(K / 1.3, True), (K, False)])

@@ -13,7 +13,6 @@ import signal
 import stat
 import subprocess
 import sys
-import textwrap
 import time
 import warnings
 
@@ -29,52 +28,13 @@ from chatterkit.app import cli, pipeline
 from chatterkit.app.cli import main
 from chatterkit.app.spec import EXAMPLE_SPEC, SpecError, load_spec
 from chatterkit.errors import ChatterkitWarning, ConvergenceError, InputError, short_repr
+from spec_helpers import edit_spec, modal_spec
 
 # the Insperger & Stepan (2004) benchmark mode (922 Hz, zeta 0.011, k = 1.34005e6 N/m) in x and y
-SPEC = textwrap.dedent("""\
-    title = "reliability"
-    [spindle]
-    model = "modal"
-    x = [[922.0, 0.011, 1.34005e6]]
-    y = [[922.0, 0.011, 1.34005e6]]
-    [tool]
-    diameter = 0.02
-    flutes = 2
-    [material]
-    ktc = 6e8
-    krc = 2e8
-    [operation]
-    radial_immersion = 0.1
-    [limits]
-    max_rpm = 18000
-    [analysis]
-    rpm_min = 9000
-    rpm_max = 18000
-    n_rpm = 9
-    method = "zoa"
-    simulate = false
-    """)
+SPEC = modal_spec("reliability", analysis={"n_rpm": 9, "method": "zoa", "simulate": False})
 
 
-def edit(text, section, key, value):
-    """Set (value not None) or delete (None) ``key`` in ``[section]`` of a TOML text."""
-    out, current, done = [], "", False
-    for line in text.splitlines():
-        s = line.strip()
-        if s.startswith("["):
-            if current == section and not done and value is not None:
-                out.append(f"{key} = {value}")
-                done = True
-            current = s.strip("[]")
-        if current == section and (s.startswith(f"{key} =") or s.startswith(f"{key}=")):
-            if value is not None and not done:
-                out.append(f"{key} = {value}")
-                done = True
-            continue
-        out.append(line)
-    if current == section and not done and value is not None:
-        out.append(f"{key} = {value}")
-    return "\n".join(out) + "\n"
+edit = edit_spec
 
 
 def run_cli(argv, capsys):

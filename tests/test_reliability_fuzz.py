@@ -8,7 +8,6 @@ deadline; the whole module takes a few seconds.
 """
 
 import math
-import textwrap
 import tomllib
 
 import numpy as np
@@ -23,31 +22,12 @@ import stability  # noqa: E402
 import tooling  # noqa: E402
 from chatterkit.app.spec import _SCHEMA, SpecError, parse_spec  # noqa: E402
 from chatterkit.errors import ConvergenceError, InputError  # noqa: E402
+from spec_helpers import modal_spec  # noqa: E402
 
 FUZZ = settings(max_examples=80, deadline=None, derandomize=True,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 
-BASE = tomllib.loads(textwrap.dedent("""\
-    title = "fuzz"
-    [spindle]
-    model = "modal"
-    x = [[922.0, 0.011, 1.34005e6]]
-    y = [[922.0, 0.011, 1.34005e6]]
-    [tool]
-    diameter = 0.02
-    flutes = 2
-    [material]
-    ktc = 6e8
-    krc = 2e8
-    [operation]
-    radial_immersion = 0.1
-    [limits]
-    max_rpm = 18000
-    [analysis]
-    rpm_min = 9000
-    rpm_max = 18000
-    n_rpm = 9
-    """))
+BASE = tomllib.loads(modal_spec("fuzz", analysis={"n_rpm": 9}))
 
 # values a hostile user types: extreme and special numbers, wrong types, nesting, long strings
 numbers = st.one_of(

@@ -25,6 +25,7 @@ from chatterkit.errors import ChatterkitWarning, InputError
 from stability import ModalModel
 from stability import robust as rb
 from stability.robust import Distribution, OrthogonalCut, Uncertainty, robust_lobes
+from spec_helpers import modal_spec
 
 K, ZETA, FN, KF = 2e7, 0.02, 500.0, 1e9          # N/m, -, Hz, N/m^2 (made-up 1-DOF tool)
 DYN1 = ModalModel.uncoupled(x=[(FN, ZETA, K)])
@@ -328,36 +329,12 @@ def test_report_shows_the_band_and_each_recommendation_probability(tmp_path):
     assert f"{rec.rows[0]['probability_stable']:.4g}" in html
 
 
-SPEC = """\
-title = "robust, modal"
-[spindle]
-model = "modal"
-x = [[922.0, 0.011, 1.34005e6]]
-y = [[1050.0, 0.015, 1.8e6]]
-[tool]
-diameter = 0.02
-flutes = 2
-[material]
-ktc = 6e8
-krc = 2e8
-[operation]
-radial_immersion = 0.5
-[limits]
-max_rpm = 15000
-power_w = 15000.0
-[analysis]
-rpm_min = 9000
-rpm_max = 15000
-n_rpm = 9
-n_best = 2
-method = "zoa"
-simulate = false
-[uncertainty]
-ktc_rel_std = 0.15
-krc_rel_std = 0.15
-n_samples = 16
-min_probability = 0.9
-"""
+SPEC = modal_spec("robust, modal", spindle={"y": [[1050.0, 0.015, 1.8e6]]},
+                  operation={"radial_immersion": 0.5}, limits={"max_rpm": 15000, "power_w": 15000.0},
+                  analysis={"rpm_max": 15000, "n_rpm": 9, "n_best": 2, "method": "zoa",
+                            "simulate": False},
+                  uncertainty={"ktc_rel_std": 0.15, "krc_rel_std": 0.15, "n_samples": 16,
+                               "min_probability": 0.9})
 
 
 def test_spec_uncertainty_section_runs_through_the_pipeline(tmp_path):

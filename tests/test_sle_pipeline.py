@@ -2,7 +2,6 @@
 (a contour), the SLE map and table, and a flexible workpiece."""
 
 import copy
-import textwrap
 import tomllib
 
 import numpy as np
@@ -12,37 +11,14 @@ import stability
 from chatterkit.app import pipeline
 from chatterkit.app.spec import SpecError, parse_spec
 from spindle_dyn import CantileverWorkpiece
+from spec_helpers import modal_spec
 
 # A small modal spec: the Insperger & Stepan (2004) benchmark mode in x, a stiffer one in y
 # (an asymmetric tool point, so the feed direction matters)
-BASE = tomllib.loads(textwrap.dedent("""\
-    title = "issue 18"
-    [spindle]
-    model = "modal"
-    x = [[922.0, 0.011, 1.34005e6]]
-    y = [[1100.0, 0.02, 2.0e6]]
-    [tool]
-    diameter = 0.02
-    flutes = 2
-    [material]
-    ktc = 6e8
-    krc = 2e8
-    [operation]
-    radial_immersion = 0.1
-    feed_per_tooth = 1e-4
-    [limits]
-    max_rpm = 18000
-    power_w = 3000.0
-    [analysis]
-    rpm_min = 9000
-    rpm_max = 18000
-    n_rpm = 31
-    n_best = 2
-    method = "zoa"
-    simulate = false
-    sle_n_rpm = 12
-    sle_n_depth = 6
-    """))
+BASE = tomllib.loads(modal_spec("issue 18", spindle={"y": [[1100.0, 0.02, 2.0e6]]},
+                                operation={"feed_per_tooth": 1e-4}, limits={"power_w": 3000.0},
+                                analysis={"n_rpm": 31, "n_best": 2, "method": "zoa",
+                                          "simulate": False, "sle_n_rpm": 12, "sle_n_depth": 6}))
 
 
 def _spec(**sections):

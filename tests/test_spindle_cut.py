@@ -27,6 +27,7 @@ from spindle_dyn.spindle.examples import seed_spindle
 from spindle_dyn.spindle.forced_response import SpindleStepper
 from stability._cut_force_kernels import cut_force, cut_force_numpy
 from stability.simulate import _setup
+from spec_helpers import modal_spec
 
 RPM = 12000.0
 #: steps per tooth: 10 per period of the highest tool-point mode (2690 Hz at 12000 rpm)
@@ -215,25 +216,7 @@ def test_bad_input_names_the_field(op12, cut):
         stability.simulate_spindle(op12, cut, RPM, -1e-3, 1e-4)
 
 
-MODAL_SPEC = """\
-[spindle]
-model = "modal"
-x = [[922.0, 0.011, 1.34005e6]]
-y = [[922.0, 0.011, 1.34005e6]]
-[tool]
-diameter = 0.02
-flutes = 2
-[material]
-ktc = 6e8
-krc = 2e8
-[operation]
-radial_immersion = 0.1
-[limits]
-max_rpm = 18000
-[analysis]
-rpm_min = 9000
-rpm_max = 18000
-"""
+MODAL_SPEC = modal_spec()
 
 
 def test_report_spec_keys_and_modal_model_refused():
