@@ -10,18 +10,29 @@ sqrt(max |omega^2|) grows with the speed (418 Hz at 24,000 rpm) and drops the lo
 mode (272 Hz there).
 """
 
+import warnings
+
 import numpy as np
 import pytest
 
 import spindle_dyn as sd
+from chatterkit.errors import ChatterkitWarning
 from spindle_dyn.spindle import tool_point as tp
 from spindle_dyn.spindle.operating_point import elastic_mode_mask
 
 
 @pytest.fixture(scope="module")
 def linear():
+    # 24,000 rpm is above the seed's max_rpm (15,000; warned, silenced here): the speed at which
+    # the |omega^2| cut reaches the lowest elastic mode of this spindle; a lighter rotor or
+    # softer supports reach it inside their range
     sp = sd.examples.seed_spindle()
-    return {rpm: sp.operating_point(rpm=rpm).linear() for rpm in (0.0, 15000.0, 24000.0)}
+    out = {}
+    for rpm in (0.0, 15000.0, 24000.0):
+        with warnings.catch_warnings():
+            warnings.filterwarnings("ignore", "rpm = 24000", ChatterkitWarning)
+            out[rpm] = sp.operating_point(rpm=rpm).linear()
+    return out
 
 
 def test_elastic_modes_are_the_same_set_at_every_speed(linear):

@@ -132,6 +132,14 @@ def test_sd_on_the_model_against_zoa_on_the_full_receptance(example):
         a_sd = float(stability.lobes(dyn, cut, [15000.0], method="sd", depth_max=0.05).axial_depth[0])
         a_zoa = float(zoa_lobes(SpeedDependentFRF(frf.rpm, f, frf.values), cut, [15000.0]).axial_depth[0])
     assert a_sd == pytest.approx(a_zoa, rel=0.06)
+    # the recommendation's time-domain check on the same dynamics (simulate on the complex modes,
+    # cross terms included) brackets the sd limit within +-15 %: 0.85 x stable, 1.15 x chatter;
+    # the reciprocal part (R + R^T)/2 it ran on before called 1.15 x stable (optimistic)
+    m = models[2]
+    below = stability.simulate(m, cut, 15000.0, 0.85 * a_sd, 1e-4, revolutions=40)
+    above = stability.simulate(m, cut, 15000.0, 1.15 * a_sd, 1e-4, revolutions=40)
+    old = stability.simulate(reciprocal_part(m), cut, 15000.0, 1.15 * a_sd, 1e-4, revolutions=40)
+    assert not below.chatter and above.chatter and not old.chatter
 
 
 def test_modes_are_tracked_and_interpolate_smoothly(example):
