@@ -405,14 +405,31 @@ def sd_transition(a, b, cd, r, delta, dt, cutting, a_free):
     -------
     (nb, D, D) float64 with D = d + max(r) p.
     """
-    nb, m, d = a.shape[0], a.shape[1], a.shape[2]
-    nj, p = b.shape[2], b.shape[4]
-    big_r = r[0]              # not a literal 0: that would compile _march twice
-    for j in range(1, nj):
+    nb, d = a.shape[0], a.shape[2]
+    p = b.shape[4]
+    dim = d + _max_delay(r) * p
+    out = np.empty((nb, dim, dim))
+    _sd_maps_into(a, b, cd, r, delta, dt, cutting, a_free, out)
+    return out
+
+
+@numba.njit(cache=True)
+def _max_delay(r):
+    """max_j r_j (a loop: a literal 0 start would compile :func:`_march` twice)."""
+    big_r = r[0]
+    for j in range(1, r.shape[0]):
         if r[j] > big_r:
             big_r = r[j]
-    dim = d + big_r * p
-    out = np.empty((nb, dim, dim))
+    return big_r
+
+
+@numba.njit(cache=True)
+def _sd_maps_into(a, b, cd, r, delta, dt, cutting, a_free, out):
+    """The body shared by :func:`sd_transition` and :func:`sd_spectrum_blocks`: the period map
+    of each parameter set of the batch, written to ``out`` (nb, D, D)."""
+    nb, m, d = a.shape[0], a.shape[1], a.shape[2]
+    nj, p = b.shape[2], b.shape[4]
+    big_r = _max_delay(r)
     phi0_free, _, _ = sd_phis(np.ascontiguousarray(a_free), dt)
     phi0 = np.zeros((m, d, d))
     c0 = np.zeros((m, nj, d, p))
@@ -421,7 +438,6 @@ def sd_transition(a, b, cd, r, delta, dt, cutting, a_free):
     for ib in range(nb):
         _sd_step_maps_one(a[ib], b[ib], delta, dt, cutting[ib], phi0, c0, c1)
         _march(phi0, c0, c1, inv, cd, r, cutting[ib], False, d, p, big_r, m, phi0_free, out[ib])
-    return out
 
 
 @numba.njit(cache=True)
@@ -1070,22 +1086,11 @@ def sd_spectrum_blocks(a, b, cutting, cd, r, delta, dt, a_free, n_dense):
     ok : (nb,) bool
         True where the logs were computed (deflated size <= n_dense and QR converged).
     """
-    nb, m, d = a.shape[0], a.shape[1], a.shape[2]
-    nj, p = b.shape[2], b.shape[4]
-    big_r = r[0]
-    for j in range(1, nj):
-        if r[j] > big_r:
-            big_r = r[j]
-    dim = d + big_r * p
+    nb, d = a.shape[0], a.shape[2]
+    p = b.shape[4]
+    dim = d + _max_delay(r) * p
     phi = np.empty((nb, dim, dim))
-    phi0_free, _, _ = sd_phis(np.ascontiguousarray(a_free), dt)
-    phi0 = np.zeros((m, d, d))
-    c0 = np.zeros((m, nj, d, p))
-    c1 = np.zeros((m, nj, d, p))
-    inv = np.zeros((1, d, d))
-    for ib in range(nb):
-        _sd_step_maps_one(a[ib], b[ib], delta, dt, cutting[ib], phi0, c0, c1)
-        _march(phi0, c0, c1, inv, cd, r, cutting[ib], False, d, p, big_r, m, phi0_free, phi[ib])
+    _sd_maps_into(a, b, cd, r, delta, dt, cutting, a_free, phi)
     keep = np.zeros((nb, dim), dtype=np.bool_)
     logs = np.zeros((nb, 3))
     ok = np.zeros(nb, dtype=np.bool_)
@@ -1093,9 +1098,12 @@ def sd_spectrum_blocks(a, b, cutting, cd, r, delta, dt, a_free, n_dense):
     return phi, keep, logs, ok
 
 
-@numba.njit(cache=True)
 def sd_spectrum_unit(a_free, ap1, b1, cut1, depths, cd, r, delta, dt, n_dense):
     """:func:`sd_spectrum_blocks` of a straight-fluted cutter from its unit-depth blocks.
+
+    A plain function: the blocks come from the small kernel :func:`sd_unit_blocks`, the rest
+    from :func:`sd_spectrum_blocks` (one compiled copy of the period-map march serves both
+    cutter kinds; a compiled wrapper would compile it again into itself on a cold cache).
 
     Parameters
     ----------
@@ -1118,6 +1126,15 @@ def sd_spectrum_unit(a_free, ap1, b1, cut1, depths, cd, r, delta, dt, n_dense):
     phi, keep, logs, ok
         As in :func:`sd_spectrum_blocks`.
     """
+    a, b, cutting = sd_unit_blocks(a_free, ap1, b1, cut1, depths)
+    return sd_spectrum_blocks(a, b, cutting, cd, r, delta, dt, a_free, n_dense)
+
+
+@numba.njit(cache=True)
+def sd_unit_blocks(a_free, ap1, b1, cut1, depths):
+    """The sd blocks ``a`` (nb, m, d, d), ``b`` (nb, m, J, d, p) and ``cutting`` (nb, m) of a
+    straight-fluted cutter at ``depths`` from its unit-depth blocks (see
+    :func:`sd_spectrum_unit`)."""
     nb = depths.shape[0]
     m, d = ap1.shape[0], ap1.shape[1]
     nj, p = b1.shape[1], b1.shape[3]
@@ -1135,4 +1152,4 @@ def sd_spectrum_unit(a_free, ap1, b1, cut1, depths, cd, r, delta, dt, n_dense):
                 for i in range(d):
                     for jj in range(p):
                         b[ib, k, j, i, jj] = dep * b1[k, j, i, jj]
-    return sd_spectrum_blocks(a, b, cutting, cd, r, delta, dt, a_free, n_dense)
+    return a, b, cutting
