@@ -19,7 +19,12 @@ each timing. Cases (the issue 12 targets; the issue 17 report uses the same engi
 - ``helix``: ``is`` with a 30 degree helix (issue 12: at most 2 times the straight-flute time;
   compare with the ``is`` line of the same run).
 
-Run from the repository root: ``python benchmarks/bench_lobe_speed.py --old DIR [--cases is,case1]``.
+``--cold``: before the cases, the first call on an empty numba cache (a fresh
+``NUMBA_CACHE_DIR`` per engine): import plus the first ``stability.lobes`` of the ``is`` cut at
+two speeds, CPU and wall, new and old side by side (the compilation a fresh install pays once),
+then the same call again on the cache it wrote (the warm start).
+
+Run from the repository root: ``python benchmarks/bench_lobe_speed.py --old DIR [--cases is,case1] [--cold]``.
 """
 
 import json
@@ -106,6 +111,35 @@ def run_case(name, n_low, out):
                       "steps_max": int(np.max(lob.steps))}))
 
 
+def run_first_call():
+    """In this interpreter: import and the first ``lobes`` of the ``is`` cut at two speeds."""
+    import warnings
+
+    w, c = time.perf_counter(), time.process_time()
+    import stability
+    import tooling
+
+    cut = stability.Cut(tool=tooling.EndMill(diameter=0.02, flutes=2),
+                        coefficients=tooling.CuttingCoefficients(ktc=6e8, krc=2e8),
+                        radial_immersion=0.1, direction="down")
+    dyn = stability.ModalModel.uncoupled(x=[(922.0, 0.011, 1.34005e6)], y=[])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        stability.lobes(dyn, cut, [9000.0, 12000.0])
+    print(json.dumps({"wall": time.perf_counter() - w, "cpu": time.process_time() - c,
+                      "file": stability.__file__}))
+
+
+def _first_call(pythonpath, cache_dir):
+    env = dict(os.environ)
+    root = pythonpath or os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    env["PYTHONPATH"] = root + os.pathsep + env.get("PYTHONPATH", "")
+    env["NUMBA_CACHE_DIR"] = cache_dir
+    r = subprocess.run([sys.executable, os.path.abspath(__file__), "--first-call"], env=env,
+                       capture_output=True, text=True, check=True, cwd=cache_dir)
+    return json.loads(r.stdout.strip().splitlines()[-1])
+
+
 def _child(name, n_low, out, pythonpath=None):
     env = dict(os.environ)
     if pythonpath:
@@ -127,12 +161,30 @@ def main(argv):
     if "--case" in argv:
         run_case(argv[argv.index("--case") + 1], n_low, argv[argv.index("--out") + 1])
         return
+    if "--first-call" in argv:
+        run_first_call()
+        return
     old = argv[argv.index("--old") + 1] if "--old" in argv else None
     rounds = int(argv[argv.index("--rounds") + 1]) if "--rounds" in argv else 2
-    cases = argv[argv.index("--cases") + 1].split(",") if "--cases" in argv else list(CASES)
+    cases = [c for c in argv[argv.index("--cases") + 1].split(",") if c] if "--cases" in argv else list(CASES)
     print(f"lobe engine, side by side (best of {rounds}; CPU and wall seconds; load "
           f"{os.getloadavg()[0]:.1f} at start on {os.cpu_count()} cores)")
     with tempfile.TemporaryDirectory(prefix="bench-lobe-speed-") as tmp:
+        if "--cold" in argv:
+            res = {}
+            for tag, path in (("new", None), ("old", old)):
+                if tag == "old" and old is None:
+                    continue
+                cache = os.path.join(tmp, f"numba-cache-{tag}")
+                os.makedirs(cache)
+                res[tag] = (_first_call(path, cache), _first_call(path, cache))
+            line = "  first call (import + lobes, 2 speeds), empty numba cache / warm cache:"
+            for tag, (cold, warm) in res.items():
+                line += (f" | {tag} {cold['cpu']:6.2f} s CPU {cold['wall']:6.2f} s wall / "
+                         f"{warm['cpu']:5.2f} s CPU {warm['wall']:5.2f} s wall")
+            if "old" in res:
+                line += f" | cold new - old {res['new'][0]['cpu'] - res['old'][0]['cpu']:+.2f} s CPU"
+            print(line, flush=True)
         for name in cases:
             best = {"new": None, "old": None}
             for _ in range(rounds):

@@ -1153,3 +1153,92 @@ def sd_unit_blocks(a_free, ap1, b1, cut1, depths):
                     for jj in range(p):
                         b[ib, k, j, i, jj] = dep * b1[k, j, i, jj]
     return a, b, cutting
+
+
+# --------------------------------------------------------------------------- helical flutes
+# (issue 12, helix cost) The interval averages of a helical straight-edged flute at a batch of
+# depths in one compiled loop instead of ~40 numpy passes over (n_depth, m + 1, N, 2, 2) arrays
+# per depth batch: the closed form of :meth:`stability.directional.EngagementIntegrals.Q` (the
+# same formulas, checked against it in tests/test_lobe_fast.py) at the lagged angles, the
+# differences over each step and the engaged-step mask of
+# :meth:`stability.milling_dde.MillingDDE._helix_engaged`.
+
+
+@numba.njit(cache=True)
+def _q_closed(u, entry, exit_, ktc, krc, p_en, pp_en, full, q_rev, out):
+    """:meth:`stability.directional.EngagementIntegrals.Q` at one angle ``u`` into ``out`` (2, 2)."""
+    two_pi = 2.0 * math.pi
+    k = math.floor(u / two_pi)
+    v = u - two_pi * k
+    vc = min(max(v, entry), exit_)
+    s2, c2 = math.sin(2.0 * vc), math.cos(2.0 * vc)
+    j_sc = -0.125 * s2
+    j_ss = 0.25 * vc * vc + 0.125 * c2
+    j_cc = 0.25 * vc * vc - 0.125 * c2
+    over = max(v - exit_, 0.0)
+    dv = vc - entry
+    p2 = ((ktc * j_sc + krc * j_ss, ktc * j_cc + krc * j_sc),
+          (-ktc * j_ss + krc * j_sc, -ktc * j_sc + krc * j_cc))
+    for i in range(2):
+        for j in range(2):
+            q1 = p2[i][j] - pp_en[i, j] - p_en[i, j] * dv + full[i, j] * over
+            out[i, j] = (math.pi * full[i, j] * k * (k - 1.0) + k * q_rev[i, j]
+                         + k * full[i, j] * v + q1)
+
+
+@numba.njit(cache=True)
+def helix_average(phi, q_phi, lags, kappa, scale, entry, exit_, ktc, krc, p_en, pp_en, full,
+                  q_rev):
+    """Interval-averaged force matrices of one helical flute per tooth at several depths.
+
+    Parameters
+    ----------
+    phi : (m + 1, N) float64
+        Tooth angles at the step ends (rad).
+    q_phi : (m + 1, N, 2, 2) float64
+        ``Q(phi)`` (the depth-independent half).
+    lags : (nb,) float64
+        ``kappa * depth`` (rad), each >= 1e-7.
+    kappa : float
+        Helix lag per unit height (rad/m).
+    scale : float
+        ``1 / (omega dt)``.
+    entry, exit_, ktc, krc, p_en, pp_en, full, q_rev
+        The engagement (:class:`stability.directional.EngagementIntegrals` and its
+        precomputed primitives ``_p_en``, ``_pp_en``, ``full``, ``q_rev``).
+
+    Returns
+    -------
+    (nb, m, N, 2, 2) float64
+        ``(F(phi_{k+1}) - F(phi_k)) scale`` with ``F = (Q(phi) - Q(phi - lag)) / kappa``, exact
+        zeros on steps where no point of the flute is inside ``[entry, exit]``
+        (the mask of :meth:`stability.milling_dde.MillingDDE._helix_engaged`).
+    """
+    m1, nt = phi.shape[0], phi.shape[1]
+    m = m1 - 1
+    nb = lags.shape[0]
+    two_pi = 2.0 * math.pi
+    en, ex = entry - 1e-9, exit_ + 1e-9
+    out = np.zeros((nb, m, nt, 2, 2))
+    f = np.empty((m1, 2, 2))
+    q = np.empty((2, 2))
+    for ib in range(nb):
+        lag = lags[ib]
+        for t in range(nt):
+            for k in range(m1):
+                _q_closed(phi[k, t] - lag, entry, exit_, ktc, krc, p_en, pp_en, full, q_rev, q)
+                for i in range(2):
+                    for j in range(2):
+                        f[k, i, j] = (q_phi[k, t, i, j] - q[i, j]) / kappa
+            for k in range(m):
+                lo = phi[k, t] - lag
+                hi = phi[k + 1, t]
+                v_lo = lo - two_pi * math.floor(lo / two_pi)
+                v_hi = v_lo + (hi - lo)
+                hit = (hi - lo >= two_pi) or (v_lo <= ex and v_hi >= en) or (
+                    v_lo <= ex + two_pi and v_hi >= en + two_pi)
+                if hit:
+                    for i in range(2):
+                        for j in range(2):
+                            out[ib, k, t, i, j] = (f[k + 1, i, j] - f[k, i, j]) * scale
+    return out

@@ -26,6 +26,7 @@ import numpy as np
 
 from chatterkit import validation as val
 from chatterkit.errors import InputError
+from stability import _lobe_kernels as _kernels
 from stability import process_damping as _pd
 from stability.directional import CutterEngagement, EngagementIntegrals, specific_force_matrix
 
@@ -36,6 +37,9 @@ _SETUP_FIELDS = ("n_modes", "_minv", "_phi", "_u", "d", "p", "omega_s", "a_free"
 #: keyed on the content of its inputs; bounded, cleared when full.
 _MEMO: dict = {}
 _MEMO_MAX = 64
+#: Helical flutes: the interval averages of a batch of depths from the compiled loop
+#: :func:`stability._lobe_kernels.helix_average` (False: the numpy steps, the reference).
+FAST_HELIX = True
 
 
 def _modal_key(modal) -> tuple | None:
@@ -237,6 +241,16 @@ class MillingDDE:
             grid = getattr(self, "_q_grid", None)
             if grid is None or grid[0] is not self._eng:
                 grid = self._q_grid = (self._eng, self._eng.Q(phi))
+            lags = self.kappa * depths
+            if FAST_HELIX and np.all(lags >= 1e-7):
+                # the same integrals, masks and differences in one compiled loop
+                e = self._eng
+                w = _kernels.helix_average(
+                    np.ascontiguousarray(phi), np.ascontiguousarray(grid[1]), lags,
+                    float(self.kappa), float(scale), e.entry, e.exit, e.ktc, e.krc,
+                    np.ascontiguousarray(e._p_en), np.ascontiguousarray(e._pp_en),
+                    np.ascontiguousarray(e.full), np.ascontiguousarray(e.q_rev))
+                return self._group(w)
             f = self._flute_integral(phi, depths, grid[1])
             w = (f[:, 1:] - f[:, :-1]) * scale
             # the differences of the cumulative integrals leave rounding noise (1e-16 of the

@@ -12,6 +12,9 @@
   fresh; modal models differing in one number never share an entry.
 - Helical flutes: the interval averages are exact zeros only where the dropped values were
   rounding noise; the critical depth is unchanged.
+- The compiled helical interval averages (``_lobe_kernels.helix_average``) against the numpy
+  path (``EngagementIntegrals.Q`` along the flute, ``MillingDDE._helix_engaged``;
+  ``milling_dde.FAST_HELIX = False``): the same values and zero steps, the same lobes.
 """
 
 import sys
@@ -120,6 +123,7 @@ def test_helix_zeros_are_rounding_noise_and_keep_the_depth(monkeypatch):
     # the critical depth with the noise kept (mask all True) is the same
     cut = _cut(helix=30.0)
     a = stability.critical_depth(DYN1, cut, 12000.0, method="sd")
+    monkeypatch.setattr(mdde, "FAST_HELIX", False)          # the numpy path reads the mask
     monkeypatch.setattr(MillingDDE, "_helix_engaged",
                         lambda self, phi, depths: np.ones((len(depths), phi.shape[0] - 1, phi.shape[1]), bool))
     b = stability.critical_depth(DYN1, cut, 12000.0, method="sd")
@@ -162,3 +166,37 @@ def test_memo_is_keyed_on_the_modal_content():
     # a different number of steps is a different entry
     d = MillingDDE(DYN1, cut, 9000.0, 21)
     assert d.sd_unit()[0].shape[0] == 21
+
+
+@pytest.mark.parametrize("flutes, immersion, direction, helix, pitch", [
+    (2, 0.1, "down", 30.0, None), (2, 0.05, "up", 45.0, None), (3, 0.5, "up", 10.0, None),
+    (4, 1.0, "down", 30.0, [80.0, 100.0, 80.0, 100.0])])
+def test_compiled_helix_averages_equal_the_numpy_path(monkeypatch, flutes, immersion, direction,
+                                                      helix, pitch):
+    tool = tooling.EndMill(diameter=0.02, flutes=flutes, helix_deg=helix, pitch_deg=pitch)
+    cut = stability.Cut(tool=tool, coefficients=COEF, radial_immersion=immersion,
+                        direction=direction)
+    depths = np.geomspace(2e-5, 0.04, 7)           # lags 1e-3 .. 2.3 rad at 30 deg
+    for rpm, steps in ((6000.0, 40), (17000.0, 24)):
+        dde = MillingDDE(DYN3, cut, rpm, steps)
+        got = dde.interval_average(depths)
+        monkeypatch.setattr(mdde, "FAST_HELIX", False)
+        want = MillingDDE(DYN3, cut, rpm, steps).interval_average(depths)
+        monkeypatch.setattr(mdde, "FAST_HELIX", True)
+        assert got.shape == want.shape
+        assert np.array_equal(got == 0.0, want == 0.0)          # the same free-flight steps
+        assert np.abs(got - want).max() <= 1e-13 * np.abs(want).max()
+
+
+def test_compiled_helix_lobes_equal_the_numpy_path(monkeypatch):
+    # Insperger-Stepan 1-DOF mode (DYN1), a_e/D 0.1 down, with a 30 deg helix: the lobes
+    # (depth, crossings, error estimates) of both helix paths agree to rounding
+    rpm = np.linspace(7000.0, 21000.0, 10)
+    cut = _cut(helix=30.0)
+    new = stability.lobes(DYN1, cut, rpm, method="sd")
+    monkeypatch.setattr(mdde, "FAST_HELIX", False)
+    ref = stability.lobes(DYN1, cut, rpm, method="sd")
+    assert np.array_equal(np.isfinite(new.axial_depth), np.isfinite(ref.axial_depth))
+    assert np.allclose(new.axial_depth, ref.axial_depth, rtol=1e-9)
+    assert np.allclose(new.depth_error, ref.depth_error, rtol=1e-6, atol=1e-12)
+    assert np.all(new.depth_error <= 0.01 * new.axial_depth + 1e-15)
