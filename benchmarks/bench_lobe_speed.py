@@ -193,8 +193,8 @@ def main(argv):
                         continue
                     r = _child(name, n_low, os.path.join(tmp, f"{name}-{tag}.npz"), path)
                     b = best[tag]
-                    best[tag] = r if b is None else {"wall": min(b["wall"], r["wall"]),
-                                                     "cpu": min(b["cpu"], r["cpu"]), "file": r["file"]}
+                    best[tag] = r if b is None else dict(r, wall=min(b["wall"], r["wall"]),
+                                                         cpu=min(b["cpu"], r["cpu"]))
             n = best["new"]
             line = (f"  {name:8s} {n.get('n', 0)} speeds (finest steps {n.get('steps_max', 0)}) "
                     f"new {n['cpu']:6.2f} s CPU {n['wall']:6.2f} s wall")
