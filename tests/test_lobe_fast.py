@@ -200,3 +200,17 @@ def test_compiled_helix_lobes_equal_the_numpy_path(monkeypatch):
     assert np.allclose(new.axial_depth, ref.axial_depth, rtol=1e-9)
     assert np.allclose(new.depth_error, ref.depth_error, rtol=1e-6, atol=1e-12)
     assert np.all(new.depth_error <= 0.01 * new.axial_depth + 1e-15)
+
+
+def test_compiled_helix_blocks_with_process_damping_equal_the_numpy_path(monkeypatch):
+    # the damping view (ktc = 0, krc = C l^2 / (4 V); C = 4e13 N/m^3, Wu 1989, as in
+    # tests/test_process_damping.py) goes through the same compiled loop
+    cut = stability.Cut(tool=tooling.EndMill(diameter=0.02, flutes=4, helix_deg=30.0),
+                        coefficients=COEF, radial_immersion=0.5, process_damping=4e13)
+    depths = np.array([1e-4, 2e-3, 1e-2])
+    got = MillingDDE(DYN3, cut, 2500.0, 48).sd_blocks(depths)
+    monkeypatch.setattr(mdde, "FAST_HELIX", False)
+    want = MillingDDE(DYN3, cut, 2500.0, 48).sd_blocks(depths)
+    for g, w in zip(got, want):
+        assert g.shape == w.shape
+        assert np.allclose(g, w, rtol=0.0, atol=1e-13 * max(np.abs(w).max(), 1.0))
