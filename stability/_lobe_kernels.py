@@ -405,14 +405,31 @@ def sd_transition(a, b, cd, r, delta, dt, cutting, a_free):
     -------
     (nb, D, D) float64 with D = d + max(r) p.
     """
-    nb, m, d = a.shape[0], a.shape[1], a.shape[2]
-    nj, p = b.shape[2], b.shape[4]
-    big_r = r[0]              # not a literal 0: that would compile _march twice
-    for j in range(1, nj):
+    nb, d = a.shape[0], a.shape[2]
+    p = b.shape[4]
+    dim = d + _max_delay(r) * p
+    out = np.empty((nb, dim, dim))
+    _sd_maps_into(a, b, cd, r, delta, dt, cutting, a_free, out)
+    return out
+
+
+@numba.njit(cache=True)
+def _max_delay(r):
+    """max_j r_j (a loop: a literal 0 start would compile :func:`_march` twice)."""
+    big_r = r[0]
+    for j in range(1, r.shape[0]):
         if r[j] > big_r:
             big_r = r[j]
-    dim = d + big_r * p
-    out = np.empty((nb, dim, dim))
+    return big_r
+
+
+@numba.njit(cache=True)
+def _sd_maps_into(a, b, cd, r, delta, dt, cutting, a_free, out):
+    """The body shared by :func:`sd_transition` and :func:`sd_spectrum_blocks`: the period map
+    of each parameter set of the batch, written to ``out`` (nb, D, D)."""
+    nb, m, d = a.shape[0], a.shape[1], a.shape[2]
+    nj, p = b.shape[2], b.shape[4]
+    big_r = _max_delay(r)
     phi0_free, _, _ = sd_phis(np.ascontiguousarray(a_free), dt)
     phi0 = np.zeros((m, d, d))
     c0 = np.zeros((m, nj, d, p))
@@ -421,7 +438,6 @@ def sd_transition(a, b, cd, r, delta, dt, cutting, a_free):
     for ib in range(nb):
         _sd_step_maps_one(a[ib], b[ib], delta, dt, cutting[ib], phi0, c0, c1)
         _march(phi0, c0, c1, inv, cd, r, cutting[ib], False, d, p, big_r, m, phi0_free, out[ib])
-    return out
 
 
 @numba.njit(cache=True)
@@ -1070,22 +1086,11 @@ def sd_spectrum_blocks(a, b, cutting, cd, r, delta, dt, a_free, n_dense):
     ok : (nb,) bool
         True where the logs were computed (deflated size <= n_dense and QR converged).
     """
-    nb, m, d = a.shape[0], a.shape[1], a.shape[2]
-    nj, p = b.shape[2], b.shape[4]
-    big_r = r[0]
-    for j in range(1, nj):
-        if r[j] > big_r:
-            big_r = r[j]
-    dim = d + big_r * p
+    nb, d = a.shape[0], a.shape[2]
+    p = b.shape[4]
+    dim = d + _max_delay(r) * p
     phi = np.empty((nb, dim, dim))
-    phi0_free, _, _ = sd_phis(np.ascontiguousarray(a_free), dt)
-    phi0 = np.zeros((m, d, d))
-    c0 = np.zeros((m, nj, d, p))
-    c1 = np.zeros((m, nj, d, p))
-    inv = np.zeros((1, d, d))
-    for ib in range(nb):
-        _sd_step_maps_one(a[ib], b[ib], delta, dt, cutting[ib], phi0, c0, c1)
-        _march(phi0, c0, c1, inv, cd, r, cutting[ib], False, d, p, big_r, m, phi0_free, phi[ib])
+    _sd_maps_into(a, b, cd, r, delta, dt, cutting, a_free, phi)
     keep = np.zeros((nb, dim), dtype=np.bool_)
     logs = np.zeros((nb, 3))
     ok = np.zeros(nb, dtype=np.bool_)
@@ -1093,9 +1098,12 @@ def sd_spectrum_blocks(a, b, cutting, cd, r, delta, dt, a_free, n_dense):
     return phi, keep, logs, ok
 
 
-@numba.njit(cache=True)
 def sd_spectrum_unit(a_free, ap1, b1, cut1, depths, cd, r, delta, dt, n_dense):
     """:func:`sd_spectrum_blocks` of a straight-fluted cutter from its unit-depth blocks.
+
+    A plain function: the blocks come from the small kernel :func:`sd_unit_blocks`, the rest
+    from :func:`sd_spectrum_blocks` (one compiled copy of the period-map march serves both
+    cutter kinds; a compiled wrapper would compile it again into itself on a cold cache).
 
     Parameters
     ----------
@@ -1118,6 +1126,15 @@ def sd_spectrum_unit(a_free, ap1, b1, cut1, depths, cd, r, delta, dt, n_dense):
     phi, keep, logs, ok
         As in :func:`sd_spectrum_blocks`.
     """
+    a, b, cutting = sd_unit_blocks(a_free, ap1, b1, cut1, depths)
+    return sd_spectrum_blocks(a, b, cutting, cd, r, delta, dt, a_free, n_dense)
+
+
+@numba.njit(cache=True)
+def sd_unit_blocks(a_free, ap1, b1, cut1, depths):
+    """The sd blocks ``a`` (nb, m, d, d), ``b`` (nb, m, J, d, p) and ``cutting`` (nb, m) of a
+    straight-fluted cutter at ``depths`` from its unit-depth blocks (see
+    :func:`sd_spectrum_unit`)."""
     nb = depths.shape[0]
     m, d = ap1.shape[0], ap1.shape[1]
     nj, p = b1.shape[1], b1.shape[3]
@@ -1135,4 +1152,93 @@ def sd_spectrum_unit(a_free, ap1, b1, cut1, depths, cd, r, delta, dt, n_dense):
                 for i in range(d):
                     for jj in range(p):
                         b[ib, k, j, i, jj] = dep * b1[k, j, i, jj]
-    return sd_spectrum_blocks(a, b, cutting, cd, r, delta, dt, a_free, n_dense)
+    return a, b, cutting
+
+
+# --------------------------------------------------------------------------- helical flutes
+# (issue 12, helix cost) The interval averages of a helical straight-edged flute at a batch of
+# depths in one compiled loop instead of ~40 numpy passes over (n_depth, m + 1, N, 2, 2) arrays
+# per depth batch: the closed form of :meth:`stability.directional.EngagementIntegrals.Q` (the
+# same formulas, checked against it in tests/test_lobe_fast.py) at the lagged angles, the
+# differences over each step and the engaged-step mask of
+# :meth:`stability.milling_dde.MillingDDE._helix_engaged`.
+
+
+@numba.njit(cache=True)
+def _q_closed(u, entry, exit_, ktc, krc, p_en, pp_en, full, q_rev, out):
+    """:meth:`stability.directional.EngagementIntegrals.Q` at one angle ``u`` into ``out`` (2, 2)."""
+    two_pi = 2.0 * math.pi
+    k = math.floor(u / two_pi)
+    v = u - two_pi * k
+    vc = min(max(v, entry), exit_)
+    s2, c2 = math.sin(2.0 * vc), math.cos(2.0 * vc)
+    j_sc = -0.125 * s2
+    j_ss = 0.25 * vc * vc + 0.125 * c2
+    j_cc = 0.25 * vc * vc - 0.125 * c2
+    over = max(v - exit_, 0.0)
+    dv = vc - entry
+    p2 = ((ktc * j_sc + krc * j_ss, ktc * j_cc + krc * j_sc),
+          (-ktc * j_ss + krc * j_sc, -ktc * j_sc + krc * j_cc))
+    for i in range(2):
+        for j in range(2):
+            q1 = p2[i][j] - pp_en[i, j] - p_en[i, j] * dv + full[i, j] * over
+            out[i, j] = (math.pi * full[i, j] * k * (k - 1.0) + k * q_rev[i, j]
+                         + k * full[i, j] * v + q1)
+
+
+@numba.njit(cache=True)
+def helix_average(phi, q_phi, lags, kappa, scale, entry, exit_, ktc, krc, p_en, pp_en, full,
+                  q_rev):
+    """Interval-averaged force matrices of one helical flute per tooth at several depths.
+
+    Parameters
+    ----------
+    phi : (m + 1, N) float64
+        Tooth angles at the step ends (rad).
+    q_phi : (m + 1, N, 2, 2) float64
+        ``Q(phi)`` (the depth-independent half).
+    lags : (nb,) float64
+        ``kappa * depth`` (rad), each >= 1e-7.
+    kappa : float
+        Helix lag per unit height (rad/m).
+    scale : float
+        ``1 / (omega dt)``.
+    entry, exit_, ktc, krc, p_en, pp_en, full, q_rev
+        The engagement (:class:`stability.directional.EngagementIntegrals` and its
+        precomputed primitives ``_p_en``, ``_pp_en``, ``full``, ``q_rev``).
+
+    Returns
+    -------
+    (nb, m, N, 2, 2) float64
+        ``(F(phi_{k+1}) - F(phi_k)) scale`` with ``F = (Q(phi) - Q(phi - lag)) / kappa``, exact
+        zeros on steps where no point of the flute is inside ``[entry, exit]``
+        (the mask of :meth:`stability.milling_dde.MillingDDE._helix_engaged`).
+    """
+    m1, nt = phi.shape[0], phi.shape[1]
+    m = m1 - 1
+    nb = lags.shape[0]
+    two_pi = 2.0 * math.pi
+    en, ex = entry - 1e-9, exit_ + 1e-9
+    out = np.zeros((nb, m, nt, 2, 2))
+    f = np.empty((m1, 2, 2))
+    q = np.empty((2, 2))
+    for ib in range(nb):
+        lag = lags[ib]
+        for t in range(nt):
+            for k in range(m1):
+                _q_closed(phi[k, t] - lag, entry, exit_, ktc, krc, p_en, pp_en, full, q_rev, q)
+                for i in range(2):
+                    for j in range(2):
+                        f[k, i, j] = (q_phi[k, t, i, j] - q[i, j]) / kappa
+            for k in range(m):
+                lo = phi[k, t] - lag
+                hi = phi[k + 1, t]
+                v_lo = lo - two_pi * math.floor(lo / two_pi)
+                v_hi = v_lo + (hi - lo)
+                hit = (hi - lo >= two_pi) or (v_lo <= ex and v_hi >= en) or (
+                    v_lo <= ex + two_pi and v_hi >= en + two_pi)
+                if hit:
+                    for i in range(2):
+                        for j in range(2):
+                            out[ib, k, t, i, j] = (f[k + 1, i, j] - f[k, i, j]) * scale
+    return out
