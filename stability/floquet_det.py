@@ -527,13 +527,22 @@ def _polish(prob, coarse, depth_lo, depth_max, xtol, shift=0.0):
     return out
 
 
+#: Log-depth distance below the first crossing of the third certificate count (the dense
+#: engine's continuation checks the same point, ``lobes._continue_roots``).
+CERTIFY_BELOW = 0.15
+
+
 def _certify(prob, crossings, depth_lo):
     """Counts that must hold below the first crossing: zero multipliers outside the unit
-    circle just below it and half-way down in log depth."""
+    circle just below it, ``CERTIFY_BELOW`` lower in log depth, and half-way down in log
+    depth. The middle one catches a lobe ending just below the crossing (case 2 of issue 12,
+    3000 rpm, 40 steps, continued from 2990 rpm: a flip lobe 9.33-11.03 mm under the tracked
+    Hopf onset at 11.72 mm)."""
     if not crossings:
         return True
     a1 = crossings[0][0]
-    for depth in (a1 * (1.0 - CERTIFY_GAP), float(np.sqrt(max(depth_lo, 1e-12) * a1))):
+    for depth in (a1 * (1.0 - CERTIFY_GAP), a1 * float(np.exp(-CERTIFY_BELOW)),
+                  float(np.sqrt(max(depth_lo, 1e-12) * a1))):
         if depth < depth_lo:
             continue
         n, _ = prob.count(depth)

@@ -501,13 +501,22 @@ def _roots(prob: _SpeedProblem, depth_lo, depth_max, n_scan, hints, island_margi
 
     # 1. where the dominant multiplier changes kind between samples of the same sign, a stable
     #    gap or an unstable island may hide: subdivide until the samples resolve it
+    #    Where it changes kind across a sign change, the branch dominant at the stable end
+    #    may cross 1 and come back before the other crosses (three crossings in one interval,
+    #    of which the refinement would find one: case 2 of issue 12 at 3,000 rpm, 40 steps, a
+    #    flip lobe 9.33-11.03 mm under the Hopf onset at 11.72 mm): subdivide those too, with
+    #    3 interior points (each part is then either a same-sign interval, handled above, or
+    #    again a kind-changing crossing)
     for _ in range(4):
         kind = ff > fh
         same = (f[:-1] < 0.0) == (f[1:] < 0.0)
-        sel = np.nonzero((kind[:-1] != kind[1:]) & same & (np.diff(u) > 20.0 * xtol))[0]
-        if sel.size == 0:
+        wide = (kind[:-1] != kind[1:]) & (np.diff(u) > 20.0 * xtol)
+        sel = np.nonzero(wide & same)[0]
+        cross = np.nonzero(wide & ~same)[0]
+        if sel.size == 0 and cross.size == 0:
             break
-        add(np.concatenate([np.linspace(u[i], u[i + 1], 9)[1:-1] for i in sel]))
+        add(np.concatenate([np.linspace(u[i], u[i + 1], 9)[1:-1] for i in sel]
+                           + [np.linspace(u[i], u[i + 1], 5)[1:-1] for i in cross]))
     # 2. a local maximum of either branch just below 1 (or a local minimum of rho just above 1)
     #    between samples: bounded search for the extremum
     extra = []

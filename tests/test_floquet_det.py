@@ -231,3 +231,39 @@ def test_finer_level_lobe_switch():
     rpm = np.linspace(500.0, 5000.0, 200)[134]
     lob = stability.lobes(dyn, cut, [rpm])
     assert lob.axial_depth[0] == pytest.approx(3.8045676e-3, rel=2e-3)
+
+
+def test_dense_fixed_steps_scan_finds_flip_island():
+    """Case 2 at 3000 rpm, fixed 40 steps: the dense engine's 16-depth scan has the flip
+    branch dominant at 8.29 mm (stable) and the Hopf branch at 11.80 mm (unstable); in between
+    lie three crossings (flip 9.33 mm up, flip 11.03 mm down, Hopf 11.72 mm up). The scan
+    subdivides a sign change where the dominant kind changes, so the fixed-steps lobe is the
+    flip onset (it reported the Hopf onset 11.72 mm before, 26 % optimistic). Reference: the
+    determinant method on the same discrete map (xtol 1e-9) and the dense eigenvalues on
+    either side of each crossing (test_flip_island_below_hopf_is_found)."""
+    dyn, cut = CASE2
+    top = 10.0 * absolute_minimum_depth(dyn, cut)
+    det = fd.det_lobes([dyn], cut, [3000.0], [40], top, rtol_depth=None, xtol=1e-9)
+    lob = stability.lobes(dyn, cut, [3000.0], steps=40, rtol_depth=None, rtol=1e-9, depth_max=top)
+    np.testing.assert_allclose(lob.crossings[0], det.crossings[0], rtol=1e-6)
+    assert lob.kind[0] == "flip"
+    assert lob.axial_depth[0] == pytest.approx(9.3296e-3, rel=1e-4)
+    # through the rpm continuation of a fixed-steps sweep too (3000 rpm between scanned speeds)
+    sweep = stability.lobes(dyn, cut, [2990.0, 3000.0, 3010.0], steps=40, rtol_depth=None,
+                            depth_max=top)
+    assert sweep.axial_depth[1] == pytest.approx(9.3296e-3, rel=1e-3)
+    assert sweep.kind[1] == "flip"
+
+
+def test_det_continuation_certifies_below_tracked_crossing():
+    """The same flip lobe through the determinant method's rpm continuation: 3000 rpm is
+    continued from 2990 rpm (one Hopf crossing, 11.17 mm), whose tracked Hopf onset at 3000 rpm
+    is 11.72 mm; the count certificate below it (lobes._continue_roots checks the same point)
+    finds the flip lobe and the speed is scanned: 9.3296 mm flip, as the single-speed scan
+    (test_flip_island_below_hopf_is_found)."""
+    dyn, cut = CASE2
+    top = 10.0 * absolute_minimum_depth(dyn, cut)
+    det = fd.det_lobes([dyn] * 3, cut, [2990.0, 3000.0, 3010.0], [40] * 3, top, rtol_depth=None,
+                       xtol=1e-9)
+    assert det.axial_depth[1] == pytest.approx(9.3296e-3, rel=1e-4)
+    assert det.kind[1] == "flip"
