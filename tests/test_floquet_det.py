@@ -267,3 +267,21 @@ def test_det_continuation_certifies_below_tracked_crossing():
                        xtol=1e-9)
     assert det.axial_depth[1] == pytest.approx(9.3296e-3, rel=1e-4)
     assert det.kind[1] == "flip"
+
+
+# Converged references at more speeds: the dense sd engine at fixed 512, 1024 and 2048 steps
+# per tooth period (lobes(method='sd', steps=m, rtol_depth=None, rtol=1e-7), main 5dddd3f +
+# this branch), observed order log2 of the ratio of successive differences 2.00-2.05, and
+# Richardson extrapolation with order 2 from 1024 and 2048 steps (low5 note, /tmp/low5_refs.py).
+CONVERGED = [(CASE1, 800.0, 0.985205e-3), (CASE1, 2000.0, 1.020065e-3), (CASE1, 4000.0, 2.871298e-3),
+             (CASE2, 800.0, 5.01865e-3), (CASE2, 2000.0, 4.325357e-3), (CASE2, 3000.0, 5.607813e-3)]
+
+
+@pytest.mark.parametrize("case,rpm,ref", CONVERGED[1:3] + CONVERGED[4:])
+def test_auto_within_tolerance_of_converged(case, rpm, ref):
+    """method='auto' (the determinant method for case 1, the dense engine for case 2) within
+    rtol_depth = 1 % of the converged depth, and its depth_error covers the actual error (the
+    Richardson estimate of the ladder, 1.5x margin for the conservative value)."""
+    lob = stability.lobes(*case, [rpm])
+    assert lob.axial_depth[0] == pytest.approx(ref, rel=0.01)
+    assert abs(lob.axial_depth[0] - ref) <= 1.5 * lob.depth_error[0] + 1e-4 * ref
