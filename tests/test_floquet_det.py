@@ -270,9 +270,12 @@ def test_det_continuation_certifies_below_tracked_crossing():
 
 
 # Converged references at more speeds: the dense sd engine at fixed 512, 1024 and 2048 steps
-# per tooth period (lobes(method='sd', steps=m, rtol_depth=None, rtol=1e-7), main 5dddd3f +
-# this branch), observed order log2 of the ratio of successive differences 2.00-2.05, and
-# Richardson extrapolation with order 2 from 1024 and 2048 steps (low5 note, /tmp/low5_refs.py).
+# per tooth period (lobes(method='sd', steps=m, rtol_depth=None, rtol=1e-7), this branch),
+# observed order log2 of the ratio of successive differences 2.00-2.05, and Richardson
+# extrapolation with order 2 from 1024 and 2048 steps, a2048 + (a2048 - a1024) / 3. The
+# 1024/2048-step depths (mm): case 1 800 rpm 0.987861/0.985869, 2000 rpm 1.020524/1.020180,
+# 4000 rpm 2.872018/2.871478; case 2 800 rpm 5.075171/5.032783, 2000 rpm 4.331870/4.326986,
+# 3000 rpm 5.612350/5.608948.
 CONVERGED = [(CASE1, 800.0, 0.985205e-3), (CASE1, 2000.0, 1.020065e-3), (CASE1, 4000.0, 2.871298e-3),
              (CASE2, 800.0, 5.01865e-3), (CASE2, 2000.0, 4.325357e-3), (CASE2, 3000.0, 5.607813e-3)]
 
