@@ -231,3 +231,60 @@ def test_finer_level_lobe_switch():
     rpm = np.linspace(500.0, 5000.0, 200)[134]
     lob = stability.lobes(dyn, cut, [rpm])
     assert lob.axial_depth[0] == pytest.approx(3.8045676e-3, rel=2e-3)
+
+
+def test_dense_fixed_steps_scan_finds_flip_island():
+    """Case 2 at 3000 rpm, fixed 40 steps: the dense engine's 16-depth scan has the flip
+    branch dominant at 8.29 mm (stable) and the Hopf branch at 11.80 mm (unstable); in between
+    lie three crossings (flip 9.33 mm up, flip 11.03 mm down, Hopf 11.72 mm up). The scan
+    subdivides a sign change where the dominant kind changes, so the fixed-steps lobe is the
+    flip onset (it reported the Hopf onset 11.72 mm before, 26 % optimistic). Reference: the
+    determinant method on the same discrete map (xtol 1e-9) and the dense eigenvalues on
+    either side of each crossing (test_flip_island_below_hopf_is_found)."""
+    dyn, cut = CASE2
+    top = 10.0 * absolute_minimum_depth(dyn, cut)
+    det = fd.det_lobes([dyn], cut, [3000.0], [40], top, rtol_depth=None, xtol=1e-9)
+    lob = stability.lobes(dyn, cut, [3000.0], steps=40, rtol_depth=None, rtol=1e-9, depth_max=top)
+    np.testing.assert_allclose(lob.crossings[0], det.crossings[0], rtol=1e-6)
+    assert lob.kind[0] == "flip"
+    assert lob.axial_depth[0] == pytest.approx(9.3296e-3, rel=1e-4)
+    # through the rpm continuation of a fixed-steps sweep too (3000 rpm between scanned speeds)
+    sweep = stability.lobes(dyn, cut, [2990.0, 3000.0, 3010.0], steps=40, rtol_depth=None,
+                            depth_max=top)
+    assert sweep.axial_depth[1] == pytest.approx(9.3296e-3, rel=1e-3)
+    assert sweep.kind[1] == "flip"
+
+
+def test_det_continuation_certifies_below_tracked_crossing():
+    """The same flip lobe through the determinant method's rpm continuation: 3000 rpm is
+    continued from 2990 rpm (one Hopf crossing, 11.17 mm), whose tracked Hopf onset at 3000 rpm
+    is 11.72 mm; the count certificate below it (lobes._continue_roots checks the same point)
+    finds the flip lobe and the speed is scanned: 9.3296 mm flip, as the single-speed scan
+    (test_flip_island_below_hopf_is_found)."""
+    dyn, cut = CASE2
+    top = 10.0 * absolute_minimum_depth(dyn, cut)
+    det = fd.det_lobes([dyn] * 3, cut, [2990.0, 3000.0, 3010.0], [40] * 3, top, rtol_depth=None,
+                       xtol=1e-9)
+    assert det.axial_depth[1] == pytest.approx(9.3296e-3, rel=1e-4)
+    assert det.kind[1] == "flip"
+
+
+# Converged references at more speeds: the dense sd engine at fixed 512, 1024 and 2048 steps
+# per tooth period (lobes(method='sd', steps=m, rtol_depth=None, rtol=1e-7), this branch),
+# observed order log2 of the ratio of successive differences 2.00-2.05, and Richardson
+# extrapolation with order 2 from 1024 and 2048 steps, a2048 + (a2048 - a1024) / 3. The
+# 1024/2048-step depths (mm): case 1 800 rpm 0.987861/0.985869, 2000 rpm 1.020524/1.020180,
+# 4000 rpm 2.872018/2.871478; case 2 800 rpm 5.075171/5.032783, 2000 rpm 4.331870/4.326986,
+# 3000 rpm 5.612350/5.608948.
+CONVERGED = [(CASE1, 800.0, 0.985205e-3), (CASE1, 2000.0, 1.020065e-3), (CASE1, 4000.0, 2.871298e-3),
+             (CASE2, 800.0, 5.01865e-3), (CASE2, 2000.0, 4.325357e-3), (CASE2, 3000.0, 5.607813e-3)]
+
+
+@pytest.mark.parametrize("case,rpm,ref", CONVERGED[1:3] + CONVERGED[4:])
+def test_auto_within_tolerance_of_converged(case, rpm, ref):
+    """method='auto' (the determinant method for case 1, the dense engine for case 2) within
+    rtol_depth = 1 % of the converged depth, and its depth_error covers the actual error (the
+    Richardson estimate of the ladder, 1.5x margin for the conservative value)."""
+    lob = stability.lobes(*case, [rpm])
+    assert lob.axial_depth[0] == pytest.approx(ref, rel=0.01)
+    assert abs(lob.axial_depth[0] - ref) <= 1.5 * lob.depth_error[0] + 1e-4 * ref
