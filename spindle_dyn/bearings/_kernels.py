@@ -66,8 +66,13 @@ B_SIZE = 12
 
 # error_model="numpy": a division by zero in a wild iterate gives inf/nan, which the ball
 # Newton rejects (non-finite determinant or residual: a ConvergenceError naming the ball),
-# instead of a ZeroDivisionError out of the kernel
-_njit = numba.njit(cache=True, error_model="numpy")
+# instead of a ZeroDivisionError out of the kernel.
+# The helpers are compiled without the CPython and C-callback wrappers numba otherwise builds
+# for every jitted function (they are only called from jitted code; the wrappers were about a
+# quarter of the cold compile of this module, measured with an empty NUMBA_CACHE_DIR): they
+# cannot be called from Python (a segmentation fault). Only ``bearing_state_kernel`` is an entry.
+_njit = numba.njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_cfunc_wrapper=True)
+_njit_entry = numba.njit(cache=True, error_model="numpy")
 
 
 # --------------------------------------------------------------------------- dual numbers
@@ -477,7 +482,7 @@ def _control_of(ex, geo):
     return 1
 
 
-@_njit
+@_njit_entry
 def bearing_state_kernel(delta, cospsi, sinpsi, geo, cfi, cfo, X, ctrl, warm, S):
     """Solve all balls for a relative ring displacement; loads and tangent stiffness.
 
@@ -562,22 +567,30 @@ def bearing_state_kernel(delta, cospsi, sinpsi, geo, cfi, cfo, X, ctrl, warm, S)
             for _switch in range(4):
                 status, Un, Vn, it, res, ev = _solve_ball(Ui, Vi, U, V, c, geo, cfi, cfo)
                 total_it += it
-                if status != 0 and warm:
-                    # a poor warm start: retry from the zero-speed guess
-                    U0, V0 = _initial_guess(Ui, Vi, geo, cfi, cfo)
+                # retries while the ball has not converged: from the zero-speed guess (after a
+                # poor warm start); from the outer groove bottom (a ball pulled off the inner
+                # raceway in the separation band: its equilibrium may lie there, away from the
+                # zero-speed position); by continuation in speed from the zero-speed position
+                for retry in range(1, 4):
+                    if status == 0:
+                        break
+                    if retry == 3:
+                        if geo[GEO_OMEGA] > 0.0:
+                            status, Un, Vn, it, res, ev = _speed_continuation(Ui, Vi, c, geo, cfi, cfo)
+                            total_it += it
+                        break
+                    if retry == 1:
+                        if not warm:
+                            continue
+                        U0, V0 = _initial_guess(Ui, Vi, geo, cfi, cfo)
+                    else:
+                        if not (geo[GEO_OMEGA] > 0.0 and geo[GEO_SEP] > 0.0):
+                            continue
+                        Kb = _contact_k(_dc(1.0), 0.0, geo, cfo)[0]
+                        Fc0 = 0.125 * geo[GEO_MASS] * geo[GEO_DM] * geo[GEO_OMEGA] ** 2
+                        U0 = 0.0
+                        V0 = geo[GEO_LO0] + (Fc0 / Kb) ** (2.0 / 3.0)
                     status, Un, Vn, it, res, ev = _solve_ball(Ui, Vi, U0, V0, c, geo, cfi, cfo)
-                    total_it += it
-                if status != 0 and geo[GEO_OMEGA] > 0.0 and geo[GEO_SEP] > 0.0:
-                    # a ball pulled off the inner raceway (separation band): its equilibrium
-                    # may lie on the outer groove bottom, away from the zero-speed position
-                    Kb = _contact_k(_dc(1.0), 0.0, geo, cfo)[0]
-                    Fc0 = 0.125 * geo[GEO_MASS] * geo[GEO_DM] * geo[GEO_OMEGA] ** 2
-                    status, Un, Vn, it, res, ev = _solve_ball(
-                        Ui, Vi, 0.0, geo[GEO_LO0] + (Fc0 / Kb) ** (2.0 / 3.0), c, geo, cfi, cfo)
-                    total_it += it
-                if status != 0 and geo[GEO_OMEGA] > 0.0:
-                    # continuation in speed from the exact zero-speed position
-                    status, Un, Vn, it, res, ev = _speed_continuation(Ui, Vi, c, geo, cfi, cfo)
                     total_it += it
                 if status != 0:
                     return 1, k, total_it, res, balls, F, K, Fo, Ko
