@@ -17,6 +17,11 @@ its callees subtracted), with the kernels that cost most.
 alternating with the new engine, printed side by side with the ratio old / new.
 ``--rounds N``: N cold and warm runs of each engine, the best (smallest) of each figure kept.
 ``--kernels K``: list the K kernels with the largest compile time (default 8).
+``--first-calls``: only the first calls outside the lobe engine, cold (empty numba cache) and warm
+(that cache), each in a fresh interpreter: imports, the example spindle's tool-tip FRFs at two
+speeds (bearing kernel, statics, modal sums), one short time-domain simulation, and the report
+figures of a small lobe diagram; wall, CPU and numba compile CPU of each (the full report takes
+half an hour of wall time on a loaded machine, this a minute).
 ``--stages-only``: only the warm in-process stage table (``measure()``, and the old engine's in a
 subprocess with ``--old``), no cold runs.
 
@@ -85,6 +90,94 @@ print(json.dumps({"rc": rc, "wall": time.perf_counter() - w0, "cpu": time.proces
                   "stages": dict(res.timings), "cpu_stages": dict(getattr(res, "cpu_timings", {}) or {}),
                   "compile_cpu": sum(compile_self.values()), "kernels": dict(compile_self)}))
 """
+
+
+#: The child of ``--first-calls``: first calls outside the lobe kernels, each timed with its compile CPU.
+FIRST_CHILD = r"""
+import json, sys, time, collections
+w0, c0 = time.perf_counter(), time.process_time()
+from numba.core import event
+
+compile_self = collections.defaultdict(float)
+stack = []
+
+
+class _Listener(event.Listener):
+    def on_start(self, ev):
+        stack.append([time.process_time(), 0.0])
+
+    def on_end(self, ev):
+        t0, child = stack.pop()
+        total = time.process_time() - t0
+        if stack:
+            stack[-1][1] += total
+        d = ev.data["dispatcher"]
+        compile_self[f"{d.py_func.__module__}.{d.py_func.__qualname__}"] += total - child
+
+
+event.register("numba:compile", _Listener())
+rec = {"stages": {}, "cpu_stages": {}, "compile_stages": {}}
+
+
+def timed(name, fn):
+    w, c, k = time.perf_counter(), time.process_time(), sum(compile_self.values())
+    out = fn()
+    rec["stages"][name] = time.perf_counter() - w
+    rec["cpu_stages"][name] = time.process_time() - c
+    rec["compile_stages"][name] = sum(compile_self.values()) - k
+    return out
+
+
+import numpy as np
+import stability
+from chatterkit.app.pipeline import build_spindle
+from chatterkit.app.spec import load_spec
+rec["import_wall"], rec["import_cpu"] = time.perf_counter() - w0, time.process_time() - c0
+spec = load_spec(None)
+sp = build_spindle(spec)
+an = spec["analysis"]
+frf = timed("spindle FRFs, 2 speeds", lambda: sp.speed_frf(
+    rpm=[0.0, 6000.0], freq_hz=spec.freq_grid(), preload=spec["spindle"]["preload"],
+    point="tool_tip", n_modal=an["n_mode_pairs"]))
+cut = spec.cuts()[0]
+timed("simulate, 8 revolutions", lambda: stability.simulate(
+    frf.modal[1], cut, 6000.0, 0.5e-3, 5e-5, revolutions=8))
+
+
+def figure():
+    import matplotlib
+    matplotlib.use("Agg")
+    from stability.report_plots import figure_to_svg
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots()
+    ax.loglog(np.linspace(100.0, 3000.0, 50), np.linspace(1e-8, 1e-6, 50))
+    svg = figure_to_svg(fig)
+    plt.close(fig)
+    return svg
+
+
+timed("one report figure (SVG)", figure)
+rec.update(wall=time.perf_counter() - w0, cpu=time.process_time() - c0,
+           compile_cpu=sum(compile_self.values()), kernels=dict(compile_self))
+print(json.dumps(rec))
+"""
+
+
+def first_calls(pythonpath=None):
+    """(cold, warm) records of ``FIRST_CHILD``: fresh interpreters sharing a cache that starts empty."""
+    with tempfile.TemporaryDirectory(prefix="numba-cold-") as cache:
+        recs = []
+        for kind in ("cold", "warm"):
+            r = subprocess.run([sys.executable, "-c", FIRST_CHILD], env=sbs._env(pythonpath, cache),
+                               capture_output=True, text=True)
+            if r.returncode != 0:
+                raise RuntimeError(f"first calls failed (PYTHONPATH={pythonpath}):\n{r.stderr[-3000:]}")
+            rec = json.loads(r.stdout.strip().splitlines()[-1])
+            print(f"[{'previous' if pythonpath else 'new'} engine, first calls, {kind}] "
+                  f"{rec['wall']:.1f} s wall, {rec['cpu']:.1f} s CPU, compile {rec['compile_cpu']:.1f} s CPU; "
+                  + ", ".join(f"{k} {v:.1f}" for k, v in rec["cpu_stages"].items()), flush=True)
+            recs.append(rec)
+    return recs
 
 
 def cli_run(out, cache, pythonpath=None):
@@ -209,6 +302,25 @@ def main():
         print(json.dumps(measure()))
         return
     old = sbs.parse_old(sys.argv)
+    if "--first-calls" in sys.argv:
+        rounds = _arg("--rounds", 1)
+        best = {"new": [None, None], "old": [None, None]}
+        for _ in range(rounds):
+            for which, path in (("new", None), ("old", old)):
+                if which == "old" and not old:
+                    continue
+                cold, warm = first_calls(path)
+                best[which] = [_best(best[which][0], cold), _best(best[which][1], warm)]
+        (nc, nw), (oc, ow) = best["new"], best["old"]
+        n_k = _arg("--kernels", 8)
+        print_run("first calls outside the lobe engine, cold (empty numba cache)", nc, oc, n_k)
+        print_run("first calls outside the lobe engine, warm (the cold run's cache)", nw, ow, 0)
+        for title, n, o in (("cold", nc, oc), ("warm", nw, ow)):
+            print(f"  numba compile CPU per stage, {title}: " + ", ".join(
+                f"{k} {v:.1f}" + (f" (previous {o['compile_stages'].get(k, float('nan')):.1f})" if o else "")
+                for k, v in n["compile_stages"].items()))
+        print(f"(best of {rounds}) load average during the run: {os.getloadavg()[0]:.1f}")
+        return
     if "--stages-only" not in sys.argv:
         rounds = _arg("--rounds", 1)
         best = {"new": [None, None], "old": [None, None]}
