@@ -72,7 +72,7 @@ B_SIZE = 12
 # quarter of the cold compile of this module, measured with an empty NUMBA_CACHE_DIR): they
 # cannot be called from Python (a segmentation fault). Only ``bearing_state_kernel`` is an entry.
 _njit = numba.njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_cfunc_wrapper=True)
-_njit_entry = numba.njit(cache=True, error_model="numpy")
+_njit_entry = numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 
 
 # --------------------------------------------------------------------------- dual numbers

@@ -5,7 +5,9 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-_njit = numba.njit(cache=True)
+# no_cfunc_wrapper: called from Python only (numba would also build a C-callback wrapper for
+# every jitted function, a fixed cost of the first, cold compile)
+_njit = numba.njit(cache=True, no_cfunc_wrapper=True)
 
 
 # --------------------------------------------------------------------------- modal FRF sums
