@@ -7,7 +7,10 @@
 - the bearing contact pressures computed once per state;
 - the sweep on the report's spindle (flange-mounted, as ``chatterkit report`` builds it): the
   default path against the direct path (``reuse_basis=False``, every speed solved from
-  scratch), FRFs and modal models.
+  scratch), FRFs and modal models;
+- the reduced basis reused across speeds (frf5): within 1e-4 of the direct path, rebuilt where
+  the residual check fails, stale (and wrong) with the check disabled;
+- the tool-point modes' contributions and receptance against the plain sum of the terms.
 """
 
 from __future__ import annotations
@@ -153,9 +156,91 @@ def test_report_spindle_sweep_default_path_matches_direct_path(report_sweeps):
     f, warm, direct = report_sweeps
     peak = np.max(np.abs(direct.values), axis=(1, 2, 3))
     dev = np.max(np.abs(warm.values - direct.values), axis=(1, 2, 3)) / peak
-    assert dev.max() < 1e-8
+    # (the default path may also reuse a checked basis across speeds: within 1e-4, below)
+    assert dev.max() < 1e-4
     for a, b in zip(warm.modal, direct.modal):
-        assert a.freq_hz == pytest.approx(b.freq_hz, rel=1e-9)
-        assert a.damping_ratio == pytest.approx(b.damping_ratio, rel=1e-7)
+        assert a.freq_hz == pytest.approx(b.freq_hz, rel=1e-5)
+        assert a.damping_ratio == pytest.approx(b.damping_ratio, rel=1e-3)
         ha, hb = a.receptance(f), b.receptance(f)
-        assert np.max(np.abs(ha - hb)) < 1e-7 * np.max(np.abs(hb))
+        assert np.max(np.abs(ha - hb)) < 1e-4 * np.max(np.abs(hb))
+
+
+# ------------------------------------------------------------------ reused reduced basis
+def _counted_sweep(monkeypatch, sp, rpm, f, pre, tol=None):
+    """A default-path sweep (n_modal=1) and the number of basis rebuilds in it."""
+    built = []
+    orig = sweeps._ReusedBasis.__init__
+
+    def init(self, lin, previous=None):
+        built.append(float(lin.op.rpm))
+        orig(self, lin, previous)
+
+    monkeypatch.setattr(sweeps._ReusedBasis, "__init__", init)
+    if tol is not None:
+        monkeypatch.setattr(sweeps, "REUSE_TOL", tol)
+    res = sp.speed_frf(rpm=rpm, freq_hz=f, preload=pre, point="tool_tip", n_modal=1)
+    monkeypatch.undo()
+    return res, built
+
+
+@pytest.fixture(scope="module")
+def report_spindle():
+    from chatterkit.app.pipeline import build_spindle
+    from chatterkit.app.spec import load_spec
+
+    spec = load_spec(None)
+    return build_spindle(spec), float(spec["spindle"]["preload"])
+
+
+def test_reused_basis_matches_direct_path_and_is_rebuilt_when_stale(report_spindle, monkeypatch):
+    # reference: the direct path (reuse_basis=False: every speed's modes from the sparse
+    # shift-invert eigensolver and static corrections by a sparse solve); the stated tolerance
+    # of the default path is 1e-4 of the peak receptance (REUSE_TOL = 1e-4 on the residuals)
+    sp, pre = report_spindle
+    rpm = np.linspace(0.0, 15000.0, 31)                     # 500 rpm steps
+    f = np.linspace(0.0, 5000.0, 300)
+    direct = sp.speed_frf(rpm=rpm, freq_hz=f, preload=pre, point="tool_tip", n_modal=1,
+                          reuse_basis=False)
+    peak = np.max(np.abs(direct.values))
+
+    reused, built = _counted_sweep(monkeypatch, sp, rpm, f, pre)
+    dev = np.max(np.abs(reused.values - direct.values)) / peak
+    assert dev < 1e-4
+    assert 2 <= len(built) <= rpm.size // 2                # reused at most speeds, rebuilt too
+    assert built[0] == 0.0
+
+    # the check disabled: the first speed's basis serves the whole sweep and goes stale
+    stale, built_stale = _counted_sweep(monkeypatch, sp, rpm, f, pre, tol=np.inf)
+    assert built_stale == [0.0]
+    assert np.max(np.abs(stale.values - direct.values)) / peak > 1e-4
+
+    # the check itself: the residual of a basis reused far away is large, nearby small
+    ops = [sp.operating_point(rpm=r, preload=pre) for r in (6000.0, 6200.0, 6400.0, 12000.0)]
+    rb = sweeps._ReusedBasis(ops[0].linear())
+    rb = sweeps._ReusedBasis(ops[1].linear(), rb)
+    _, near = rb.at(ops[2], np.inf)
+    _, far = rb.at(ops[3], np.inf)
+    assert near < 1e-4 < far
+
+
+def test_point_mode_contributions_and_receptance_match_the_sum_of_terms():
+    # reference: each mode's term r/(s - lambda) + conj(r)/(s - conj(lambda)) summed directly
+    # on the (f, n, 2, 2) array (the definition in tool_point's docstring)
+    from spindle_dyn.spindle.tool_point import PointModes
+
+    rng = np.random.default_rng(17)
+    n = 30
+    wn = 2 * np.pi * rng.uniform(50.0, 8000.0, n)
+    z = 10.0 ** rng.uniform(-4, -1, n)
+    lam = -z * wn + 1j * wn * np.sqrt(1 - z * z)
+    res = (rng.standard_normal((n, 2, 2)) + 1j * rng.standard_normal((n, 2, 2))) * 1e-6
+    pm = PointModes(0.0, lam, res)
+    f = np.linspace(0.0, 5000.0, 700)
+    s = 2j * np.pi * f[:, None, None, None]
+    term = res[None] / (s - lam[None, :, None, None]) + res.conj()[None] / (s - lam.conj()[None, :, None, None])
+    ref = np.sqrt((np.abs(term) ** 2).sum(axis=(2, 3))).max(axis=0)
+    assert np.max(np.abs(pm.contributions(f) - ref) / ref) < 1e-12
+    h = term.sum(axis=1)
+    assert np.max(np.abs(pm.receptance(f) - h)) < 1e-13 * np.max(np.abs(h))
+    sel = [3, 7, 11]
+    assert np.max(np.abs(pm.receptance(f, sel) - term[:, sel].sum(axis=1))) < 1e-13 * np.max(np.abs(h))

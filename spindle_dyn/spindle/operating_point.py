@@ -442,6 +442,11 @@ class LinearSpindle:
     modes : (omega2, Phi), optional
         The ``n_basis`` lowest undamped modes of ``(K_T, M)`` when already known (a speed
         sweep's warm-started :func:`spindle_dyn.rotor.modal.warm_basis`); default computed.
+    ritz : (omega2, Phi), optional
+        The complete Ritz basis (modes and static corrections, ``Phi.T M Phi = I``, ``Phi.T
+        K_T Phi = diag(omega2)``) when already known: a speed sweep's basis reused from a
+        nearby speed and checked there (:func:`spindle_dyn.spindle.sweeps.speed_frf`); its
+        ``n_basis`` lowest vectors count as the modes. Default built from ``modes``.
 
     Attributes
     ----------
@@ -459,7 +464,8 @@ class LinearSpindle:
     N_BASIS = 36
 
     def __init__(self, op: OperatingPoint, n_basis: int | None = None,
-                 modes: tuple[np.ndarray, np.ndarray] | None = None):
+                 modes: tuple[np.ndarray, np.ndarray] | None = None, *,
+                 ritz: tuple[np.ndarray, np.ndarray] | None = None):
 
         self.op = op
         m = op.model
@@ -484,7 +490,13 @@ class LinearSpindle:
                                      node_dof=m.assembly.node_dof, assembly=m.assembly)
         nb = self.N_BASIS if n_basis is None else val.positive_int("n_basis", n_basis)
         nb = min(nb, m.n_dof - 10)
-        omega2, Phi = self._ritz_basis(nb, modes)
+        if ritz is not None and np.shape(ritz[1]) == (m.n_dof, np.size(ritz[0])) and \
+                np.size(ritz[0]) > nb:
+            omega2, Phi = np.asarray(ritz[0], float), np.asarray(ritz[1], float)
+            self.undamped = (omega2[:nb], Phi[:, :nb])
+            self.n_static = int(omega2.size) - nb
+        else:
+            omega2, Phi = self._ritz_basis(nb, modes)
         self.lateral_number, self.suspension, self.axial = self._classify(omega2, Phi, nb)
         zeta = np.array([_zeta(sp_.damping, k) for k in self.lateral_number])
         rigid = omega2 < modal.rigid_threshold(self.system)

@@ -101,9 +101,10 @@ class PointModes:
         idx = np.arange(self.poles.size) if modes is None else np.asarray(modes, dtype=int)
         s = 2j * np.pi * np.asarray(freq_hz, float)[:, None]
         lam = self.poles[idx][None, :]
-        r = self.residues[idx]
-        return (np.einsum("fr,rab->fab", 1.0 / (s - lam), r)
-                + np.einsum("fr,rab->fab", 1.0 / (s - lam.conj()), r.conj()))
+        r = self.residues[idx].reshape(-1, 4)
+        # (n_freq, n) @ (n, 4) products (BLAS) instead of einsum: the same sum (issue 17)
+        h = (1.0 / (s - lam)) @ r + (1.0 / (s - lam.conj())) @ r.conj()
+        return h.reshape(-1, 2, 2)
 
     def contributions(self, freq_hz: ArrayLike) -> np.ndarray:
         """Largest Frobenius norm (m/N) of each mode's term (pole and conjugate) over ``freq_hz``.
@@ -117,11 +118,22 @@ class PointModes:
         -------
         ndarray, shape (n,)
         """
-        s = 2j * np.pi * np.asarray(freq_hz, float)[:, None, None, None]
-        lam = self.poles[None, :, None, None]
-        r = self.residues[None]
-        term = r / (s - lam) + r.conj() / (s - lam.conj())            # (f, n, 2, 2)
-        return np.sqrt((np.abs(term) ** 2).sum(axis=(2, 3))).max(axis=0)
+        # |r a + conj(r) b|_F^2 = (|a|^2 + |b|^2) sum|r_ab|^2 + 2 Re(a conj(b) sum r_ab^2) with
+        # a = 1/(s - lambda), b = 1/(s - conj(lambda)): the same norm as summing the (f, n, 2, 2)
+        # terms, on (f, n) arrays only (issue 17: a twentieth of the time)
+        # (s = i w: |a|^2 = 1/(sigma^2 + (w - w_d)^2), |b|^2 = 1/(sigma^2 + (w + w_d)^2) and
+        # a conj(b) = 1/(w^2 + lambda^2) for lambda = sigma + i w_d), in real arithmetic
+        w = 2.0 * np.pi * np.asarray(freq_hz, float)[:, None]
+        sg, wd = self.poles.real[None, :], self.poles.imag[None, :]
+        r = self.residues.reshape(-1, 4)
+        nr = (np.abs(r) ** 2).sum(axis=1)
+        q = (r * r).sum(axis=1)
+        s2 = sg * sg
+        cr = w * w + (s2 - wd * wd)                 # w^2 + lambda^2 = cr + i ci
+        ci = 2.0 * sg * wd
+        sq = (1.0 / (s2 + (w - wd) ** 2) + 1.0 / (s2 + (w + wd) ** 2)) * nr + \
+            2.0 * (q.real * cr + q.imag * ci) / (cr * cr + ci * ci)
+        return np.sqrt(np.maximum(sq, 0.0).max(axis=0))
 
 
 def point_modes(lin, point: str = "tool_tip") -> PointModes:
