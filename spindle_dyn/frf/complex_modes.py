@@ -319,8 +319,9 @@ class ComplexModalModel(ModalModel):
         lam = self.poles[None, :]
         g1 = 1.0 / (s - lam)
         g2 = 1.0 / (s - lam.conj())
-        return (np.einsum("fr,rab->fab", g1, self.residues)
-                + np.einsum("fr,rab->fab", g2, self.residues.conj()))
+        r = self.residues.reshape(-1, 4)
+        # (n_freq, n) @ (n, 4) products (BLAS): the same sum as over the residues' einsum
+        return (g1 @ r + g2 @ r.conj()).reshape(-1, 2, 2)
 
     def to_frame(self) -> pd.DataFrame:
         """The modes as a table, one row per mode.

@@ -123,17 +123,25 @@ class PointModes:
         # terms, on (f, n) arrays only (issue 17: a twentieth of the time)
         # (s = i w: |a|^2 = 1/(sigma^2 + (w - w_d)^2), |b|^2 = 1/(sigma^2 + (w + w_d)^2) and
         # a conj(b) = 1/(w^2 + lambda^2) for lambda = sigma + i w_d), in real arithmetic
-        w = 2.0 * np.pi * np.asarray(freq_hz, float)[:, None]
+        # (frequencies in chunks that stay in cache)
+        w_all = 2.0 * np.pi * np.asarray(freq_hz, float)
         sg, wd = self.poles.real[None, :], self.poles.imag[None, :]
         r = self.residues.reshape(-1, 4)
         nr = (np.abs(r) ** 2).sum(axis=1)
         q = (r * r).sum(axis=1)
         s2 = sg * sg
-        cr = w * w + (s2 - wd * wd)                 # w^2 + lambda^2 = cr + i ci
+        c0 = s2 - wd * wd                           # w^2 + lambda^2 = (w^2 + c0) + i ci
         ci = 2.0 * sg * wd
-        sq = (1.0 / (s2 + (w - wd) ** 2) + 1.0 / (s2 + (w + wd) ** 2)) * nr + \
-            2.0 * (q.real * cr + q.imag * ci) / (cr * cr + ci * ci)
-        return np.sqrt(np.maximum(sq, 0.0).max(axis=0))
+        ci2 = ci * ci
+        qci = q.imag * ci
+        top = np.zeros(self.poles.size)
+        for k in range(0, w_all.size, 256):
+            w = w_all[k:k + 256, None]
+            cr = w * w + c0
+            sq = (1.0 / (s2 + (w - wd) ** 2) + 1.0 / (s2 + (w + wd) ** 2)) * nr + \
+                2.0 * (q.real * cr + qci) / (cr * cr + ci2)
+            np.maximum(top, sq.max(axis=0), out=top)
+        return np.sqrt(top)
 
 
 def point_modes(lin, point: str = "tool_tip") -> PointModes:
