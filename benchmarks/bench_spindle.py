@@ -18,7 +18,9 @@ Figures printed:
    interpreter, empty numba cache: import, model, one operating point and FRF).
 
 Also the report's spindle (``chatterkit.app.pipeline.build_spindle`` of the built-in spec:
-flange-mounted, the spec's bearings, tool and preload), the same 100 x 2,000 sweep.
+flange-mounted, the spec's bearings, tool and preload), the same 100 x 2,000 sweep, with the
+default ``n_modal=4``, with ``n_modal="auto"`` (what the report asks for: the accurate
+tool-point models) and with ``n_modal=1``.
 
 Run: ``python benchmarks/bench_spindle.py [--old DIR] [--rounds N] [--sweeps-only]``. Not part of the test suite. BLAS is limited to one
 thread (small dense problems are slower with several threads on a loaded 2-core machine).
@@ -91,7 +93,13 @@ def measure():
     rsp, rpre = report_spindle()
     rsp.operating_point(rpm=0.0, preload=rpre).linear().tool_modal_model("tool_tip", 4)
     rw, rc, _ = _sweep_of(rsp, rpre)
-    return {"sweep_wall": w, "sweep_cpu": c, "report_wall": rw, "report_cpu": rc}
+    out = {"sweep_wall": w, "sweep_cpu": c, "report_wall": rw, "report_cpu": rc}
+    # the report's own call (n_modal="auto": the accurate tool-point models) and the bare
+    # sweep (n_modal=1: the least modal-model work)
+    for key, nm in (("report_auto", "auto"), ("report_n1", 1)):
+        kw, kc, _ = _sweep_of(rsp, rpre, n_modal=nm)
+        out[key + "_wall"], out[key + "_cpu"] = kw, kc
+    return out
 
 
 def _deviation(a, b):
@@ -111,6 +119,11 @@ def side_by_side(old):
     if "report_cpu" in new:
         print(sbs.ratio_line("  the same on the report's spindle (flange-mounted, spec bearings and tool)",
                              new, prev, "report_wall", "report_cpu"))
+    for key, label in (("report_auto", "n_modal=\"auto\" (the report's default)"),
+                       ("report_n1", "n_modal=1")):
+        if key + "_cpu" in new:
+            print(sbs.ratio_line(f"  the same on the report's spindle with {label}", new, prev,
+                                 key + "_wall", key + "_cpu"))
     from spindle_dyn.spindle import sweeps
 
     if "reuse_basis" in inspect.signature(sweeps.speed_frf).parameters:

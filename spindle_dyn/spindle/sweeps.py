@@ -631,14 +631,16 @@ class _ReusedBasis:
             X = _m_orthonormaliser(B.T @ (m.M @ B))
             B = B @ X
         self.Q = B
+        self.MQ = m.M @ B
         self.QF = B.T @ self.F
+        self.M = m.M
 
     def at(self, op, tol):
         """The Ritz basis ``(omega2, Phi)`` at ``op`` from the kept span, or None when a residual
         exceeds ``tol``; and the largest residual."""
         m = op.model
-        if self.Q.shape[0] != m.n_dof:
-            return None, np.inf
+        if self.Q.shape[0] != m.n_dof or (m.M is not self.M and (m.M != self.M).nnz):
+            return None, np.inf             # another mass matrix: the span is not M-orthonormal
         K = op.dynamic_stiffness
         Ks = 0.5 * (K + K.T)
         Q = self.Q
@@ -651,7 +653,8 @@ class _ReusedBasis:
             return None, np.inf
         Y = Y[:, :nb]
         # Galerkin static solution at the named points, M-orthogonal to the modes, normalised
-        Z = np.linalg.solve(Kq, self.QF)
+        Zs = np.linalg.solve(Kq, self.QF)
+        Z = Zs
         for _ in range(2):
             Z = Z - Y @ (Y.T @ Z)
         Z = Z / np.maximum(np.linalg.norm(Z, axis=0), 1e-300)
@@ -660,23 +663,16 @@ class _ReusedBasis:
         w2, U = np.linalg.eigh(C.T @ Kq @ C)
         Cu = C @ U
         # residual check of the nb lowest pairs and of the static solution, in the full model
-        R = KQ @ Cu[:, :nb] - self._MQ(m) @ (Cu[:, :nb] * w2[:nb])
+        # (one solve for both: the nb mode residuals and the static residuals)
+        xs = Q @ Zs
+        R = np.hstack([KQ @ Cu[:, :nb] - self.MQ @ (Cu[:, :nb] * w2[:nb]), self.F - Ks @ xs])
         E = self.lu.solve(R)
-        worst = float(np.sqrt(np.max(np.einsum("ij,ij->j", E, m.M @ E))))
-        if worst <= tol:
-            xs = Q @ np.linalg.solve(Kq, self.QF)
-            e = self.lu.solve(self.F - Ks @ xs)
-            num = np.einsum("ij,ij->j", e, m.M @ e)
-            den = np.maximum(np.einsum("ij,ij->j", xs, m.M @ xs), 1e-300)
-            worst = max(worst, float(np.sqrt(np.max(num / den))))
+        num = np.einsum("ij,ij->j", E, m.M @ E)
+        num[nb:] /= np.maximum(np.einsum("ij,ij->j", xs, m.M @ xs), 1e-300)
+        worst = float(np.sqrt(np.max(num)))
         if not worst <= tol:
             return None, worst
         return (w2, Q @ Cu), worst
-
-    def _MQ(self, m):
-        if getattr(self, "_mq", None) is None:
-            self._mq = m.M @ self.Q
-        return self._mq
 
 
 def _linear_reused(op, block, reused, tol=None):
