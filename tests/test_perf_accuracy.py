@@ -113,13 +113,16 @@ def test_speed_frf_warm_path_matches_direct_path():
     warm = sp.speed_frf(rpm=rpm, freq_hz=f, preload=900.0, point="tool_tip")
     direct = sp.speed_frf(rpm=rpm, freq_hz=f, preload=900.0, point="tool_tip", reuse_basis=False)
     peak = np.max(np.abs(direct.values))
-    assert np.max(np.abs(warm.values - direct.values)) < 1e-6 * peak
+    # the default path reuses a checked reduced basis across speeds (issue 17, frf5): its
+    # stated tolerance against the direct path is 1e-4 of the peak receptance (REUSE_TOL on the
+    # residuals in the full model); natural frequencies then agree to about 1e-7 here
+    assert np.max(np.abs(warm.values - direct.values)) < 1e-4 * peak
     for a, b in zip(warm.modal, direct.modal):
-        assert a.freq_hz == pytest.approx(b.freq_hz, rel=1e-8)
-        assert a.damping_ratio == pytest.approx(b.damping_ratio, rel=1e-6)
+        assert a.freq_hz == pytest.approx(b.freq_hz, rel=1e-5)
+        assert a.damping_ratio == pytest.approx(b.damping_ratio, rel=1e-3)
             # the fit may share the flexibility of a degenerate pair differently: compare the models
         ha, hb = a.receptance(f), b.receptance(f)
-        assert np.max(np.abs(ha - hb)) < 1e-6 * np.max(np.abs(hb))
+        assert np.max(np.abs(ha - hb)) < 1e-4 * np.max(np.abs(hb))
 
 
 def test_static_tangent_kept_from_the_solve_matches_reassembly_and_finite_differences():
