@@ -38,6 +38,7 @@ from spindle_dyn.frf.modal_model import ModalModel
 from spindle_dyn.frf.speed_dependent import SpeedDependentFRF
 from spindle_dyn.frf.types import FRFMatrix
 from stability import _lobe_kernels as _kernels
+from stability import _resolution as _res
 from stability import fd as _fd
 from stability import floquet_det as _floquet
 from stability import process_damping_check as _pd_check
@@ -570,13 +571,20 @@ MAX_STEPS = 4096
 #: the observed order replaces it, clipped to ``[1, ORDER]``, so a slower observed rate gives
 #: a larger, not a smaller, error estimate).
 ORDER = {"sd": 2.0, "fd": 2.0}
+#: Several modes: the first resolution from the lead mode of the cut, the chatter mode of each
+#: crossing resolved by the ladder before its error is certified (:mod:`stability._resolution`).
+#: False: ``STEPS_PER_CYCLE`` steps per period of the highest mode (the rule of release 0.3).
+LEAD_MODE_STEPS = True
 
 
 def physics_steps(modal: ModalModel, cut: Cut, rpm: float) -> int:
     """Steps per tooth period needed to resolve the cut at ``rpm`` (the first resolution).
 
     The largest of: ``STEPS_PER_CYCLE`` steps per period of the highest natural frequency of
-    ``modal`` (the tooth period over the shortest retained natural period), ``CUT_STEPS``
+    ``modal`` (the tooth period over the shortest retained natural period; with several modes
+    and ``LEAD_MODE_STEPS``, of the lead mode of the cut and ``HIGH_STEPS_PER_CYCLE`` per period
+    of the highest one, the chatter mode being resolved by the ladder, see
+    :mod:`stability._resolution`), ``CUT_STEPS``
     steps in the time a tooth spends in the cut (low radial immersion) and ``MIN_STEPS``. A
     helical flute needs no extra axial slices: the engagement is integrated exactly along the
     flute (:mod:`stability.milling_dde`).
@@ -595,6 +603,11 @@ def physics_steps(modal: ModalModel, cut: Cut, rpm: float) -> int:
     tooth_period = 60.0 / (cut.tool.flutes * float(rpm))
     f_max = float(np.max(modal.freq_hz))
     vib = STEPS_PER_CYCLE * tooth_period * f_max
+    if LEAD_MODE_STEPS and np.asarray(modal.freq_hz).size > 1:
+        # several modes: resolve the lead mode (zero-order floor) and, coarser, the highest
+        # one; the ladder resolves the chatter mode of each crossing (stability._resolution)
+        vib = max(_res.cycle_steps(_res.lead_frequency(modal, cut), cut, rpm, STEPS_PER_CYCLE),
+                  _res.cycle_steps(f_max, cut, rpm, _res.HIGH_STEPS_PER_CYCLE))
     frac = min(1.0, (cut.exit_angle - cut.entry_angle) / (2.0 * np.pi / cut.tool.flutes))
     in_cut = CUT_STEPS / max(frac, 1e-6)
     return int(min(MAX_STEPS, np.ceil(max(MIN_STEPS, vib, in_cut))))
@@ -910,9 +923,11 @@ def _accuracy(i, modal, cut, rpm, method, sampling, steps_at, crossings, kinds, 
             break
         prob = _SpeedProblem(modal, cut, float(rpm), method, m2, sampling)
         if coarse.size == 0:
-            if np.all(prob.spectrum([top, np.sqrt(depth_lo * top)])[0] < 0.0):   # one batch
-                steps_at[i] = m2
+            chk, m_chk = _stable_check_problem(prob, modal, cut, rpm, method, sampling, m2)
+            if np.all(chk.spectrum([top, np.sqrt(depth_lo * top)])[0] < 0.0):   # one batch
+                steps_at[i] = m_chk
                 return True, 0.0
+            prob, m2 = chk, m_chk           # unstable at the top: scan where it was seen
             fine = _roots(prob, depth_lo, top, n_scan, [], island_margin, xtol)
         else:
             shift = shifts.get(level)
@@ -957,6 +972,9 @@ def _accuracy(i, modal, cut, rpm, method, sampling, steps_at, crossings, kinds, 
         crossings[i] = _conservative(fine, extrap)
         history.append(fine)
         if err[0] <= rtol_depth * crossings[i][0]:
+            if not _chatter_mode_resolved(prob, modal, cut, rpm, m, fine, freqs, kinds, i):
+                coarse, m, last = fine, m2, prob      # chatters on a mode the pair under-resolves
+                continue
             _reclassify_first(prob, fine, freqs, kinds, i)
             return True, float(err[0])
         coarse, m, last = fine, m2, prob
@@ -1243,3 +1261,36 @@ def _floquet_auto(dyn, cut, rpm, depth_max, n_scan, island_margin, rtol, samplin
                             None, n_scan, island_margin, rtol, sampling, scan_every, rtol_depth,
                             max_steps)
     return _floquet.merge_lobes(rpm, low, det, dense)
+
+
+# =============================================================================== many-mode ladder
+def _chatter_mode_resolved(prob, modal, cut, rpm, m, fine, freqs, kinds, i):
+    """True when the coarse level ``m`` of an accepted Richardson pair has ``STEPS_PER_CYCLE``
+    steps per period of the chatter mode of the first crossing (the mode nearest its chatter
+    frequency, :mod:`stability._resolution`); always True for one mode or without
+    ``LEAD_MODE_STEPS`` (the first level already resolves the highest mode). The chatter
+    frequency of ``fine[0]`` at the fine level is stored in ``freqs`` (as
+    :func:`_reclassify_first` would)."""
+    if not LEAD_MODE_STEPS or np.asarray(modal.freq_hz).size <= 1 or not fine.size:
+        return True
+    need = _res.cycle_steps(_res.nearest_mode(modal, np.nan), cut, rpm, STEPS_PER_CYCLE)
+    if m >= need:                       # resolves even the highest mode: nothing to check
+        return True
+    _reclassify_first(prob, fine, freqs, kinds, i)
+    f_c = float(freqs[i][0]) if freqs[i].size else np.nan
+    need = _res.cycle_steps(_res.nearest_mode(modal, f_c), cut, rpm, STEPS_PER_CYCLE)
+    return m >= need
+
+
+def _stable_check_problem(prob, modal, cut, rpm, method, sampling, m2):
+    """The problem (and its steps) on which a speed without crossings is confirmed stable up
+    to the deepest examined depth: ``prob`` itself, or with ``LEAD_MODE_STEPS`` at least
+    twice ``STEPS_PER_CYCLE`` steps per period of the highest mode (no chatter frequency tells
+    which mode would chatter first, so the check is the old rule's: its first level doubled)."""
+    if not LEAD_MODE_STEPS or np.asarray(modal.freq_hz).size <= 1:
+        return prob, m2
+    full = int(min(MAX_STEPS, 2 * np.ceil(_res.cycle_steps(float(np.max(modal.freq_hz)), cut, rpm,
+                                                           STEPS_PER_CYCLE))))
+    if m2 >= full:
+        return prob, m2
+    return _SpeedProblem(modal, cut, float(rpm), method, full, sampling), full
