@@ -10,7 +10,7 @@ cross terms), rounded to 6 digits: the models of this test are these rounded num
 Reference depths ("converged"): this engine on the same models with the old resolution rule
 (``LEAD_MODE_STEPS = False``: ladder from 8 steps per period of the highest mode) and
 ``rtol_depth = 1e-3`` (Richardson-certified to 0.1 %, estimates printed beside each value),
-computed by /work/notes/mstate-note.md's script ``refs_test.py`` on 2026-12-18.
+computed by ``benchmarks/study_many_mode_convergence.py`` on 2026-12-18.
 """
 
 import importlib
