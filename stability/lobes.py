@@ -586,7 +586,7 @@ ORDER = {"sd": 2.0, "fd": 2.0}
 LEAD_MODE_STEPS = True
 
 
-def physics_steps(modal: ModalModel, cut: Cut, rpm: float) -> int:
+def physics_steps(modal: ModalModel, cut: Cut, rpm: float, lead_mode: bool | None = None) -> int:
     """Steps per tooth period needed to resolve the cut at ``rpm`` (the first resolution).
 
     The largest of: ``STEPS_PER_CYCLE`` steps per period of the highest natural frequency of
@@ -604,15 +604,20 @@ def physics_steps(modal: ModalModel, cut: Cut, rpm: float) -> int:
     cut : Cut
     rpm : float
         Spindle speed (rev/min).
+    lead_mode : bool, optional
+        Start from the lead mode (the ladder's rule, default ``LEAD_MODE_STEPS``) or, False,
+        resolve the highest mode with ``STEPS_PER_CYCLE`` steps per period (for a single
+        evaluation at a fixed resolution, which no ladder refines afterwards).
 
     Returns
     -------
     int
     """
+    lead_mode = LEAD_MODE_STEPS if lead_mode is None else bool(lead_mode)
     tooth_period = 60.0 / (cut.tool.flutes * float(rpm))
     f_max = float(np.max(modal.freq_hz))
     vib = STEPS_PER_CYCLE * tooth_period * f_max
-    if LEAD_MODE_STEPS and np.asarray(modal.freq_hz).size > 1:
+    if lead_mode and np.asarray(modal.freq_hz).size > 1:
         # several modes: resolve the lead mode (zero-order floor) and, coarser, the highest
         # one; the ladder resolves the chatter mode of each crossing (stability._resolution)
         vib = max(_res.cycle_steps(_res.lead_frequency(modal, cut), cut, rpm, STEPS_PER_CYCLE),

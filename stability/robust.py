@@ -962,7 +962,8 @@ def _first_order(dyn, cut, rpm, params, preload, lobe_method, depth_max, lobe_op
             continue
         r = float(r)
         m0 = modal_at(d0, r)
-        steps = steps_opt if steps_opt is not None else physics_steps(m0, c0, r)
+        # one evaluation at a fixed resolution (no ladder refines it): the highest mode resolved
+        steps = steps_opt if steps_opt is not None else physics_steps(m0, c0, r, lead_mode=False)
         p0 = _SpeedProblem(m0, c0, r, lobe_method, steps, sampling)
         la = _log_rho(p0, [a * math.exp(h), a * math.exp(-h)])
         ga = (la[0] - la[1]) / (2 * h)

@@ -111,8 +111,12 @@ def test_the_first_level_follows_the_lead_mode_not_the_highest(monkeypatch):
     # 3,000 rpm, 4 flutes: tooth period 5 ms; 8 steps a period of 1,084.3 Hz = 43.4 steps (2 a
     # period of the 3,681.8 Hz top mode: 36.8), against 8 a period of the top mode: 147.3
     assert physics_steps(model, cut, 3000.0) == 44
+    # a single fixed-resolution evaluation (robust_lobes' first-order sensitivities) asks for
+    # the highest mode resolved
+    assert physics_steps(model, cut, 3000.0, lead_mode=False) == 148
     monkeypatch.setattr(lobes_module, "LEAD_MODE_STEPS", False)
     assert physics_steps(model, cut, 3000.0) == 148
+    assert physics_steps(model, cut, 3000.0, lead_mode=True) == 44
 
 
 def test_one_mode_keeps_the_old_rule():
