@@ -38,6 +38,7 @@ rate without chatter, within what the machine and the tool allow?". The answer h
 
 from __future__ import annotations
 
+import heapq
 import math
 import warnings
 from dataclasses import dataclass, field, replace
@@ -767,13 +768,19 @@ def recommend(lobes: Lobes | Sequence[Lobes], limits: MachineLimits,
             env = env_of[row["radial_depth"]]
             i = int(np.argmin(np.abs(env.rpm - row["rpm"])))
             row["worst_feed_angle_deg"] = float(env.worst_angle[i])
-    if dynamics is not None and verify_method is not None:
-        # critical depths already computed in this call, by (cut, speed): rows of one width whose
-        # windows end at the same speed (the top speed) share that check
-        verified = {}
-        for k, row in enumerate(shortlist):
+    verifying = dynamics is not None and verify_method is not None
+    label = f"{_CHECK_LABEL.get(verify_method, verify_method)} check"
+    # critical depths already computed in this call, by (cut, speed): rows of one width whose
+    # windows end at the same speed (the top speed) share that check
+    verified = {}
+    n_checked = [0]
+
+    def check(row):
+        """The critical-depth check (all directions) and the SLE check of one shortlisted row."""
+        if verifying:
             if progress:
-                progress(k, len(shortlist), f"{_CHECK_LABEL.get(verify_method, verify_method)} check")
+                progress(n_checked[0], len(shortlist), label)
+            n_checked[0] += 1
             checks = []
             for dc in directions[row["radial_depth"]]:
                 _verify_depth(row, dynamics, dc, verify_method, sf, tol, limits, fz, verified)
@@ -783,27 +790,50 @@ def recommend(lobes: Lobes | Sequence[Lobes], limits: MachineLimits,
                 row["depth_margin"] = min(row["lobe_axial_depth"], min(checks)) / row["axial_depth"]
                 row["worst_feed_angle_deg"] = directions[row["radial_depth"]][
                     int(np.argmin(checks))].feed_angle_deg
-        if progress:
-            progress(len(shortlist), len(shortlist), f"{_CHECK_LABEL.get(verify_method, verify_method)} check")
-        shortlist.sort(key=_rank_key)
-    if sle_checked:
-        for row in shortlist:
+        k1 = _rank_key(row)
+        if sle_checked:
             _check_sle(row, dynamics, directions[row["radial_depth"]], fz, limits)
-        shortlist.sort(key=_rank_key)
+        return k1, _rank_key(row)
+
+    if LAZY_VERIFICATION:
+        order = _CheckedOrder(shortlist, check, sle_checked)
+    else:                                   # every shortlisted row checked, then ranked
+        if verifying:
+            for row in shortlist:
+                if progress:
+                    progress(n_checked[0], len(shortlist), label)
+                n_checked[0] += 1
+                checks = []
+                for dc in directions[row["radial_depth"]]:
+                    _verify_depth(row, dynamics, dc, verify_method, sf, tol, limits, fz, verified)
+                    checks.append(row["check_axial_depth"])
+                if len(checks) > 1:
+                    row["check_axial_depth"] = min(checks)
+                    row["depth_margin"] = min(row["lobe_axial_depth"], min(checks)) / row["axial_depth"]
+                    row["worst_feed_angle_deg"] = directions[row["radial_depth"]][
+                        int(np.argmin(checks))].feed_angle_deg
+            if progress:
+                progress(len(shortlist), len(shortlist), label)
+            shortlist.sort(key=_rank_key)
+        if sle_checked:
+            for row in shortlist:
+                _check_sle(row, dynamics, directions[row["radial_depth"]], fz, limits)
+            shortlist.sort(key=_rank_key)
+        order = shortlist
 
     rows, sims = [], {}
     if dynamics is not None and simulate:
-        todo = []
-        for row in shortlist:
-            dyn_n = _dynamics_at(dynamics, row["rpm"])
-            if dyn_n is None:
-                row["time_domain"] = "not run (no modal model)"
-            todo.append((row, dyn_n))
-        results = _simulate_rows(todo, cut_of, fz, revolutions, steps_per_tooth, executor, progress,
-                                 n_best)
-        for (row, dyn_n), res in zip(todo, results):
-            if len(rows) >= n_best:
-                break
+        def todo():
+            for row in order:
+                dyn_n = _dynamics_at(dynamics, row["rpm"])
+                if dyn_n is None:
+                    row["time_domain"] = "not run (no modal model)"
+                yield row, dyn_n
+
+        pairs = todo()
+        seen, results = _simulate_rows(pairs, cut_of, fz, revolutions, steps_per_tooth, executor,
+                                       progress, n_best, len(shortlist))
+        for (row, dyn_n), res in _chain_pairs(seen, results, pairs, lambda: len(rows) < n_best):
             if res is None:
                 if dyn_n is None:
                     rows.append(row)
@@ -818,9 +848,12 @@ def recommend(lobes: Lobes | Sequence[Lobes], limits: MachineLimits,
             sims[len(rows) + 1] = res
             rows.append(row)
     else:
-        for row in shortlist[:n_best]:
+        for row in _chain_pairs((), (), order, lambda: len(rows) < n_best):
+            row = row[0]
             row["time_domain"] = "not run"
             rows.append(row)
+    if verifying and progress and LAZY_VERIFICATION:
+        progress(n_checked[0], n_checked[0], label)      # the rows the ranking needed
     for k, row in enumerate(rows):
         row["rank"] = k + 1
     pd_checked = any(getattr(lob, "process_damping_flag", None) is not None for lob in lobes_list)
@@ -832,6 +865,10 @@ def recommend(lobes: Lobes | Sequence[Lobes], limits: MachineLimits,
                                     "simulate": bool(simulate and dynamics is not None),
                                     "revolutions": revolutions, "steps_per_tooth": steps_per_tooth,
                                     "sle_checked": sle_checked,
+                                    # shortlisted rows checked (critical depth, SLE) and the
+                                    # critical depths computed for them (issue 17)
+                                    "rows_checked": n_checked[0] if verifying else None,
+                                    "critical_depths": len(verified) if verifying else None,
                                     "process_damping_checked": pd_checked,
                                     "feed_angles_deg": None if feed_angles_deg is None else
                                     [dc.feed_angle_deg for dc in directions[cuts[0].radial_depth]],
@@ -963,6 +1000,10 @@ def _check_sle(row, dynamics, dir_cuts, fz, limits, n_iter=8):
                            ratios[reason] - 1.0, f"recommend at {row['rpm']:g} rpm")
 
 
+#: Check the shortlisted rows best first, only as far as the ranking needs (issue 17). False:
+#: check every shortlisted row, then rank (the same rows; kept for the equality tests).
+LAZY_VERIFICATION = True
+
 #: Progress label of the critical-depth check ('auto' is sd for modal dynamics).
 _CHECK_LABEL = {"auto": "sd"}
 
@@ -1054,14 +1095,35 @@ def _simulate_one(dyn, cut, rpm, depth, fz, revolutions, steps_per_tooth):
                               revolutions=revolutions, steps_per_tooth=steps_per_tooth)
 
 
-def _simulate_rows(todo, cut_of, fz, revolutions, steps_per_tooth, executor, progress, n_best):
-    """Time-domain checks of the candidates, best first, stopping once n_best are stable."""
-    out = [None] * len(todo)
-    jobs = [(k, row, dyn) for k, (row, dyn) in enumerate(todo) if dyn is not None]
-    total = min(len(jobs), n_best)
+def _simulate_rows(todo, cut_of, fz, revolutions, steps_per_tooth, executor, progress, n_best,
+                   n_total=None):
+    """Time-domain checks of the candidates, best first, stopping once n_best are stable.
+
+    ``todo`` is an iterable of (row, modal model or None) in rank order, consumed only as far as
+    the checks need. Returns the pairs consumed and the result of each (None: not simulated).
+    """
+    it = iter(todo)
+    seen, jobs = [], []
+
+    def pull(k):                     # consume until k simulable rows are known (or none left)
+        while len(jobs) < k:
+            try:
+                row, dyn = next(it)
+            except StopIteration:
+                return
+            seen.append((row, dyn))
+            if dyn is not None:
+                jobs.append((len(seen) - 1, row, dyn))
+
+    if n_total is None:
+        pull(math.inf)
+        n_total = len(jobs)
+    total = min(n_total, n_best)
     done = stable = 0
     batch = max(1, n_best)
     pos = 0
+    out = {}
+    pull(batch)
     while pos < len(jobs) and stable < n_best:
         chunk = jobs[pos:pos + batch]
         pos += batch
@@ -1087,7 +1149,86 @@ def _simulate_rows(todo, cut_of, fz, revolutions, steps_per_tooth, executor, pro
             if not bool(r.chatter):
                 stable += 1
         batch = max(1, n_best - stable)
-    return out
+        if stable < n_best:
+            pull(pos + batch)
+    return seen, [out.get(k) for k in range(len(seen))]
+
+
+def _chain_pairs(seen, results, rest, wanted):
+    """The simulated pairs with their results, then the rest of the rank order (not simulated),
+    while ``wanted()``: nothing more of the rank order is asked for (checked) once it is False."""
+    for item in zip(seen, results):
+        if not wanted():
+            return
+        yield item
+    it = iter(rest)
+    while wanted():
+        try:
+            pair = next(it)
+        except StopIteration:
+            return
+        yield pair, None
+
+
+class _CheckedOrder:
+    """The shortlist in its checked rank order, each row checked only when the order needs it.
+
+    The rows come sorted by their unchecked rank key (:func:`_rank_key`, removal rate then depth
+    margin). A check (the critical depth, which may lower the depth; then the SLE check) never
+    ranks a row higher: the depth only goes down, so the removal rate (to 4 digits) does too,
+    and at an equal rate the margin min(lobe depth, check depth) / depth does not grow with
+    the critical-depth check. The SLE check can grow the margin at an equal 4-digit rate, so with
+    it only the removal rate bounds an unchecked row. The exhaustive order is the stable sort by
+    the key after the critical-depth check, then by the key after the SLE check, i.e. by (final
+    key, key after the critical-depth check, shortlist position). The best checked row is final
+    once it ranks before the bound of the first unchecked row (which bounds all the others,
+    being first in the unchecked order); otherwise that row is checked next.
+
+    Parameters
+    ----------
+    rows : list of RecommendationRow
+        The shortlist, sorted by the unchecked rank key.
+    check : callable
+        ``check(row) -> (key after the critical-depth check, final key)``; updates the row.
+    sle_checked : bool
+        Whether ``check`` includes the SLE check (then only the removal rate bounds).
+    """
+
+    def __init__(self, rows, check, sle_checked):
+        self._rows = list(rows)
+        self._check = check
+        self._sle = sle_checked
+        self._next = 0               # first unchecked row
+        self._heap = []              # (final key, key after the depth check, position)
+        self._out = []
+
+    def __len__(self):
+        return len(self._rows)
+
+    def _bound(self, pos):
+        k0 = _rank_key(self._rows[pos])
+        if self._sle:
+            b = (k0[0], -math.inf)
+            return (b, b, pos)
+        return (k0, k0, pos)
+
+    def _emit(self):
+        """Append the next row of the checked order to ``_out``; False when none is left."""
+        while True:
+            if self._heap and (self._next >= len(self._rows) or self._heap[0] < self._bound(self._next)):
+                self._out.append(self._rows[heapq.heappop(self._heap)[2]])
+                return True
+            if self._next >= len(self._rows):
+                return False
+            k1, k2 = self._check(self._rows[self._next])
+            heapq.heappush(self._heap, (k2, k1, self._next))
+            self._next += 1
+
+    def __iter__(self):
+        k = 0
+        while k < len(self._out) or self._emit():
+            yield self._out[k]
+            k += 1
 
 
 # =============================================================================== by probability (issue 20)
