@@ -33,6 +33,7 @@ from chatterkit.app import pipeline
 from chatterkit.app.spec import load_spec
 
 rec_module = importlib.import_module("stability.recommend")
+dde_module = importlib.import_module("stability.milling_dde")
 real_recommend = stability.recommend
 real_critical_depth = rec_module.critical_depth
 real_simulate = rec_module._simulate_one
@@ -88,6 +89,10 @@ def main():
         for lazy in order:
             rec_module.LAZY_VERIFICATION = lazy
             counts.update(critical_depth=0, simulate=0)
+            # the same start for every run: the sd engine memoizes its unit-depth force averages
+            # at the first speed needing them (1e-16 rounding between speeds' angle grids), so a
+            # critical depth's last digits depend on what ran before it in the process
+            dde_module._MEMO.clear()
             prof = None
             if opts.profile and lazy:
                 import cProfile

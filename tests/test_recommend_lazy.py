@@ -4,7 +4,8 @@
 limit) before ranking them. A check only ever ranks a row lower, so checking the best unchecked
 row until the best checked one outranks every unchecked row gives the same ranking with fewer
 critical depths. Here the lazy path (``LAZY_VERIFICATION = True``, the default) must return
-exactly what the exhaustive one (every shortlisted row checked, then ranked) returns: the same
+exactly what the exhaustive one (every shortlisted row checked, then ranked) returns, from the
+same state of the sd engine's memo (the lazy checks are a prefix of the exhaustive ones): the same
 rows in the same order with the same depths, check depths, margins, reasons and time-domain
 results, and the same rejected rows -- on the cases of tests/test_recommend.py (the Insperger &
 Stepan 2004 single-degree-of-freedom benchmark, constant and softening with speed), a feed
@@ -23,6 +24,7 @@ from spindle_dyn.frf.complex_modes import ComplexModalModel
 from stability.recommend import MachineLimits
 
 rec_module = importlib.import_module("stability.recommend")
+dde_module = importlib.import_module("stability.milling_dde")
 
 # Insperger & Stepan (2004) benchmark, as in tests/test_recommend.py
 MODE = (922.0, 0.011, 1.34005e6)
@@ -70,6 +72,10 @@ def _both(monkeypatch, *args, **kwargs):
     for lazy in (False, True):
         monkeypatch.setattr(rec_module, "LAZY_VERIFICATION", lazy)
         calls.clear()
+        # the same history for both: the sd engine memoizes its unit-depth force averages at the
+        # first speed that needs them (other speeds' angle grids differ by rounding, 1e-16), so
+        # a critical depth can differ in its last digits with what ran before it in the process
+        dde_module._MEMO.clear()
         rec = stability.recommend(*args, **kwargs)
         out[lazy] = (rec, len(calls))
     (full, n_full), (lazy, n_lazy) = out[False], out[True]
