@@ -228,6 +228,9 @@ def discretize_state_space(model: ComplexModalModel, dt: float) -> tuple[np.ndar
     d_out : ndarray, shape (2, 2)
         Velocity feedthrough of the force (m/(N s)); 0 for a second-order roll-off.
     """
+    if not isinstance(model, ComplexModalModel):
+        raise InputError("model", type(model).__name__, "a ComplexModalModel")
+    dt = val.positive("dt", dt)
     a, b, c = model.state_space()
     n = a.shape[0] // 2
     idx = 2 * np.arange(n)

@@ -195,3 +195,16 @@ def test_blocks_of_the_state_space():
     setup = _setup(m, _cut(), 6000.0, 1e-3, 1e-4, 2, None, None, None, None, None)
     assert setup.blocks is not None and setup.state0.shape == (c.shape[1] // 2, 2) == (5, 2)
     _run(setup)
+
+
+@pytest.mark.parametrize("dt", [0.0, -1e-5, float("nan"), float("inf")])
+def test_discretize_state_space_refuses_a_bad_step(dt):
+    # a zero, negative or non-finite step gave silent identity/NaN blocks before
+    with pytest.raises(InputError, match="dt"):
+        discretize_state_space(whirl_model(), dt)
+
+
+def test_discretize_state_space_refuses_real_modes():
+    real = stability.ModalModel.uncoupled(x=[(922.0, 0.011, 1.34005e6)], y=[])
+    with pytest.raises(InputError, match="ComplexModalModel"):
+        discretize_state_space(real, 1e-5)
