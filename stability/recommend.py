@@ -775,21 +775,25 @@ def recommend(lobes: Lobes | Sequence[Lobes], limits: MachineLimits,
     verified = {}
     n_checked = [0]
 
+    def check_depth(row):
+        """The critical-depth check of one shortlisted row, in every feed direction."""
+        if progress:
+            progress(n_checked[0], len(shortlist), label)
+        n_checked[0] += 1
+        checks = []
+        for dc in directions[row["radial_depth"]]:
+            _verify_depth(row, dynamics, dc, verify_method, sf, tol, limits, fz, verified)
+            checks.append(row["check_axial_depth"])
+        if len(checks) > 1:
+            row["check_axial_depth"] = min(checks)
+            row["depth_margin"] = min(row["lobe_axial_depth"], min(checks)) / row["axial_depth"]
+            row["worst_feed_angle_deg"] = directions[row["radial_depth"]][
+                int(np.argmin(checks))].feed_angle_deg
+
     def check(row):
         """The critical-depth check (all directions) and the SLE check of one shortlisted row."""
         if verifying:
-            if progress:
-                progress(n_checked[0], len(shortlist), label)
-            n_checked[0] += 1
-            checks = []
-            for dc in directions[row["radial_depth"]]:
-                _verify_depth(row, dynamics, dc, verify_method, sf, tol, limits, fz, verified)
-                checks.append(row["check_axial_depth"])
-            if len(checks) > 1:
-                row["check_axial_depth"] = min(checks)
-                row["depth_margin"] = min(row["lobe_axial_depth"], min(checks)) / row["axial_depth"]
-                row["worst_feed_angle_deg"] = directions[row["radial_depth"]][
-                    int(np.argmin(checks))].feed_angle_deg
+            check_depth(row)
         k1 = _rank_key(row)
         if sle_checked:
             _check_sle(row, dynamics, directions[row["radial_depth"]], fz, limits)
@@ -800,18 +804,7 @@ def recommend(lobes: Lobes | Sequence[Lobes], limits: MachineLimits,
     else:                                   # every shortlisted row checked, then ranked
         if verifying:
             for row in shortlist:
-                if progress:
-                    progress(n_checked[0], len(shortlist), label)
-                n_checked[0] += 1
-                checks = []
-                for dc in directions[row["radial_depth"]]:
-                    _verify_depth(row, dynamics, dc, verify_method, sf, tol, limits, fz, verified)
-                    checks.append(row["check_axial_depth"])
-                if len(checks) > 1:
-                    row["check_axial_depth"] = min(checks)
-                    row["depth_margin"] = min(row["lobe_axial_depth"], min(checks)) / row["axial_depth"]
-                    row["worst_feed_angle_deg"] = directions[row["radial_depth"]][
-                        int(np.argmin(checks))].feed_angle_deg
+                check_depth(row)
             if progress:
                 progress(len(shortlist), len(shortlist), label)
             shortlist.sort(key=_rank_key)
